@@ -1,0 +1,108 @@
+//! Exercise plugin for the paper's three movements: θ_u and θ_f from the eight markers.
+//!
+//! Joint centres follow the field's conventions: shoulder at RSHO (plus an optional offset), elbow at the midpoint
+//! of the epicondyles (RLEL, RMEL), wrist at the midpoint of the styloids (RMWR, RLWR), and the hand point between the
+//! wrist centre and RFIN. The plane of the exercise is built from the thorax markers every frame: anterior is the
+//! horizontal part of C7→CLAV, up is the lab's +z, and lateral (to the right) is anterior × up.
+
+use armbench_plugin_api::{AnglesRequest, Exercise, PluginError, Table};
+use serde::Deserialize;
+
+mod frames;
+mod movement;
+
+use frames::{Vec3, marker};
+pub use movement::Movement;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Config {
+    movement: String,
+    /// Where the hand point lies from the wrist centre (0) to RFIN (1).
+    #[serde(default = "half")]
+    hand_fraction: f64,
+    /// Added to RSHO to reach the shoulder's centre of rotation, m, in the lab frame.
+    #[serde(default)]
+    shoulder_offset_m: [f64; 3],
+}
+
+fn half() -> f64 {
+    0.5
+}
+
+pub struct UpperLimbExercises {
+    movement: Movement,
+    config: Config,
+}
+
+pub const MARKERS: [&str; 8] = ["C7", "CLAV", "RSHO", "RLEL", "RMEL", "RMWR", "RLWR", "RFIN"];
+
+impl Exercise for UpperLimbExercises {
+    const NAME: &'static str = "upper-limb-exercises";
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+
+    fn new(config: &serde_json::Value) -> Result<Self, PluginError> {
+        let config: Config = serde_json::from_value(config.clone())?;
+        let movement = Movement::parse(&config.movement)?;
+        if !(0.0..=1.0).contains(&config.hand_fraction) {
+            return Err(PluginError(format!(
+                "hand_fraction: expected 0 to 1, found {}",
+                config.hand_fraction
+            )));
+        }
+        if config.shoulder_offset_m.iter().any(|v| !v.is_finite()) {
+            return Err(PluginError(
+                "shoulder_offset_m: expected three finite numbers".into(),
+            ));
+        }
+        Ok(UpperLimbExercises { movement, config })
+    }
+
+    fn angles(&mut self, request: &AnglesRequest, markers: &Table) -> Result<Table, PluginError> {
+        if Movement::parse(&request.movement)? != self.movement {
+            return Err(PluginError(format!(
+                "configured for `{}` but asked for `{}`",
+                self.movement.name(),
+                request.movement
+            )));
+        }
+        let m: Vec<[&[f64]; 3]> = MARKERS
+            .iter()
+            .map(|name| marker(markers, name))
+            .collect::<Result<_, _>>()?;
+        let rows = markers.rows()?;
+        let at = |k: usize, i: usize| Vec3::new(m[k][0][i], m[k][1][i], m[k][2][i]);
+        let offset = Vec3::new(
+            self.config.shoulder_offset_m[0],
+            self.config.shoulder_offset_m[1],
+            self.config.shoulder_offset_m[2],
+        );
+        let (mut theta_u, mut theta_f) = (Vec::with_capacity(rows), Vec::with_capacity(rows));
+        for i in 0..rows {
+            let (c7, clav, rsho) = (at(0, i), at(1, i), at(2, i));
+            let elbow = at(3, i).midpoint(&at(4, i));
+            let wrist = at(5, i).midpoint(&at(6, i));
+            let hand = wrist.lerp(&at(7, i), self.config.hand_fraction);
+            let shoulder = rsho.add(&offset);
+            let Some(plane) = frames::exercise_plane(c7, clav, self.movement.plane()) else {
+                theta_u.push(f64::NAN);
+                theta_f.push(f64::NAN);
+                continue;
+            };
+            theta_u.push(plane.angle(&shoulder, &elbow));
+            theta_f.push(plane.angle(&elbow, &hand));
+        }
+        let mut out = Table::new().with_meta(serde_json::json!({
+            "driving": self.movement.driving(),
+            "driven_joint": self.movement.driven_joint(),
+        }));
+        out.push("theta_u", theta_u);
+        out.push("theta_f", theta_f);
+        Ok(out)
+    }
+}
+
+armbench_plugin_api::export_plugin!(exercise: UpperLimbExercises);
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,108 @@
+# yaml-language-server: $schema=schema.json
+# The free-weight conditions of Wu & Chen's spring-loaded upper-limb exoskeleton study, as published.
+# The exoskeleton device arrives with its model plugin; this protocol holds the dumbbell conditions.
+armbench: 1
+
+study:
+  id: wu-chen-2014
+  title: "Free-weight joint torques of the upper limb: lateral raise, front raise and curl"
+  description: >-
+    Two subjects perform three exercises with a dumbbell of 1 and 3 kg: five repetitions of a 1 s lift and a
+    1 s lower each, of which the first three valid ones are analysed. Joint torques come from Lagrangian inverse
+    dynamics of a planar two-link arm (the paper's corrected equations).
+  reference: >-
+    Wu, T.-M. and Chen, D.-Z. Biomechanical study of upper-limb exercises with a spring-loaded exoskeleton
+    compared with free weights (Figs. 6-7, Tables 1-3).
+
+# Table 2 of the paper, values as printed. The female forearm mass (0.63 kg) is the paper's; de Leva's 1.38 %
+# of 60 kg would be 0.83 kg (erratum 12 in docs/model.md).
+subjects:
+  - id: male
+    sex: male
+    body_mass_kg: 77
+    segments:
+      upper_arm: { length_m: 0.280, mass_kg: 2.09, com_ratio: 0.5772, gyration_ratio: 0.285 }
+      forearm: { length_m: 0.352, mass_kg: 1.25, com_ratio: 0.4574, gyration_ratio: 0.276 }
+  - id: female
+    sex: female
+    body_mass_kg: 60
+    segments:
+      upper_arm: { length_m: 0.263, mass_kg: 1.53, com_ratio: 0.5754, gyration_ratio: 0.278 }
+      forearm: { length_m: 0.335, mass_kg: 0.63, com_ratio: 0.4559, gyration_ratio: 0.261 }
+
+exercises:
+  - id: lateral-raise
+    name: Lateral raise
+    plugin: upper-limb-exercises
+    movement: lateral_raise
+    range_deg: [0, 90]
+    lift_s: 1.0
+    lower_s: 1.0
+  - id: front-raise
+    name: Front raise
+    plugin: upper-limb-exercises
+    movement: front_raise
+    range_deg: [0, 90]
+    lift_s: 1.0
+    lower_s: 1.0
+  - id: curl
+    name: Biceps curl
+    plugin: upper-limb-exercises
+    movement: curl
+    range_deg: [0, 130]
+    lift_s: 1.0
+    lower_s: 1.0
+
+devices:
+  - id: dumbbell
+    name: Dumbbell
+    model: free-weight
+
+loads_kg: [1, 3]
+
+repetitions:
+  performed: 5
+  analysed: 3
+  selection: first_valid
+
+validity:
+  min_range_fraction: 0.8
+  lift_s: [0.6, 1.6]
+  lower_s: [0.6, 1.6]
+  max_gap_s: 0.1
+
+processing:
+  filter:
+    order: 4
+    cutoff_hz: 4
+  normalise_points: 101
+  gravity: 9.81
+
+capture:
+  rate_hz: 100
+  markers: [C7, CLAV, RSHO, RLEL, RMEL, RMWR, RLWR, RFIN]
+
+source:
+  plugin: simulated-capture
+  seed: 2014
+  config:
+    noise_mm: 0.5
+    gaps: 2
+    # A 0.2 s turnaround at the top. Without it the two minimum-jerk halves meet in a cusp of the angular
+    # acceleration that any low-pass smooths: measured, the peak torque then comes out 10 % low at 4 Hz.
+    hold_s: 0.2
+  trials:
+    # Two reps made to fail, so the selection visibly falls back to the 4th rep.
+    - subject: male
+      exercise: lateral-raise
+      load_kg: 3
+      config:
+        failing_reps: [{ rep: 2, kind: short_range }]
+    - subject: female
+      exercise: curl
+      load_kg: 1
+      config:
+        failing_reps: [{ rep: 1, kind: too_fast }]
+
+report:
+  authors: [armbench]

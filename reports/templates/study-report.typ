@@ -1,0 +1,132 @@
+// armbench study report. Compiled in-process by armbench; recompile by hand with `typst compile report.typ`
+// from this folder: it reads data.json and figures/ beside it.
+#let data = json("data.json")
+
+#let num(x, digits: 2) = if x == none { "–" } else {
+  let r = calc.round(x, digits: digits)
+  let s = str(r)
+  if digits > 0 {
+    let parts = s.split(".")
+    let decimals = if parts.len() > 1 { parts.at(1) } else { "" }
+    if parts.len() == 1 { s = s + "." }
+    s = s + "0" * (digits - decimals.len())
+  }
+  s.replace("-", "−")
+}
+#let msd(v, digits: 2) = if v.sd == none { num(v.mean, digits: digits) } else [#num(v.mean, digits: digits) ± #num(v.sd, digits: digits)]
+
+#set document(title: data.title, author: data.authors)
+#set page(
+  paper: "a4",
+  margin: (x: 2cm, top: 2.2cm, bottom: 2cm),
+  numbering: "1 / 1",
+  header: context {
+    if counter(page).get().first() > 1 {
+      set text(8pt, fill: luma(90))
+      [#data.study.id #h(1fr) armbench #data.provenance.armbench_version]
+    }
+  },
+)
+#set text(font: "Libertinus Serif", size: 10.5pt, lang: "en")
+#set par(justify: true)
+#set heading(numbering: "1.")
+#show heading.where(level: 1): set block(above: 1.4em, below: 0.8em)
+#show table: set text(size: 8.5pt)
+#set table(stroke: (x, y) => if y == 0 { (bottom: 0.6pt) } else { none }, inset: (x: 4pt, y: 3pt))
+#show figure.caption: set text(size: 9pt)
+
+#align(center)[
+  #text(size: 17pt, weight: "bold", data.title)
+  #v(0.2em)
+  #if data.authors.len() > 0 { text(size: 11pt, data.authors.join(", ")) }
+  #v(0.2em)
+  #text(size: 9pt, fill: luma(70))[Study `#data.study.id` · #data.study.trials trials · generated #data.provenance.date by armbench #data.provenance.armbench_version]
+]
+
+= Study
+#if data.study.description != none [#data.study.description]
+#if data.study.reference != none [ Reproduces: #emph(data.study.reference).]
+
+Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.methods.devices.map(d => d.name + " (" + d.loads_kg.map(l => num(l, digits: 0) + " kg").join(", ") + ")").join(", "); #data.methods.performed repetitions per trial, of which the first #data.methods.analysed valid ones are analysed.
+
+= Subjects
+#figure(
+  table(
+    columns: 11,
+    align: (left, left, right, left, right, right, right, right, right, right, left),
+    table.header[Subject][Sex][Body mass (kg)][Segment][Length (mm)][Mass (kg)][COM ratio][Radius of gyration ratio][$I_"cm"$ (kg·m²)][][Defaults],
+    ..data.subjects.map(s => (
+      (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), [], if s.defaulted.len() == 0 [given] else [#s.defaulted.join(", ") from de Leva (1996)]),
+      ([], [], [], "forearm", num(s.forearm.length_mm, digits: 0), num(s.forearm.mass_kg), num(s.forearm.com_ratio, digits: 4), num(s.forearm.gyration_ratio, digits: 3), num(s.forearm.inertia_kg_m2, digits: 5), [], []),
+    )).flatten(),
+  ),
+  caption: [Anthropometric parameters used in the analysis (the paper's Table 2). Centroidal inertia $I_"cm" = m (k r)^2$. The forearm runs from the elbow to the hand point where the load is held.],
+)
+
+= Methods
+*Capture.* #data.methods.markers.len() markers (#data.methods.markers.join(", ")) at #num(data.methods.rate_hz, digits: 0) Hz. Joint centres: shoulder at RSHO, elbow at the midpoint of the epicondyle markers, wrist at the midpoint of the styloid markers, hand point halfway from the wrist centre to RFIN. The exercise plane is rebuilt every frame from the thorax markers (C7→CLAV gives anterior, the lab vertical gives up).
+
+*Processing.* Marker gaps up to #num(data.methods.max_gap_s) s are filled with a cubic through two valid samples either side; longer gaps leave their samples missing and invalidate the repetitions they touch. Every marker coordinate is low-pass filtered with a zero-lag Butterworth filter of overall order #data.methods.filter_order (forward and backward passes, each designed at $f_c \/ 0.802$ for order 4 so the combined response is −3 dB at $f_c$, ends padded by odd reflection). Cutoff: #data.methods.cutoff. Angles are differentiated after filtering, by central differences. Gravity $g = #num(data.methods.gravity) "m/s"^2$.
+
+*Repetitions.* Repetitions are cycles of the driving coordinate above 25 % of the target range. Onset and offset are where the angle is within 2 % of the rep's range of its resting value; lift runs from onset to the top, lower from the top to offset. A rep is valid when it covers at least #num(100 * data.methods.min_range_fraction, digits: 0) % of the target range, lifts in #num(data.methods.lift_s.at(0), digits: 1)–#num(data.methods.lift_s.at(1), digits: 1) s, lowers in #num(data.methods.lower_s.at(0), digits: 1)–#num(data.methods.lower_s.at(1), digits: 1) s and has no missing samples. The first #data.methods.analysed valid reps are used, falling back to later reps when an early one is invalid. Each rep is time-normalised to #data.methods.normalise_points points.
+
+#figure(
+  table(
+    columns: 5,
+    align: (left, left, left, right, right),
+    table.header[Exercise][Movement][Plane and joint][Target range (°)][Lift / lower (s)],
+    ..data.methods.exercises.map(e => (e.name, raw(e.movement), if e.movement == "lateral_raise" [frontal, shoulder abd-add] else if e.movement == "front_raise" [sagittal, shoulder flx-ext] else if e.movement == "curl" [sagittal, elbow flx-ext] else [–], [#num(e.range_deg.at(0), digits: 0)–#num(e.range_deg.at(1), digits: 0)], [#num(e.lift_s, digits: 1) / #num(e.lower_s, digits: 1)])).flatten(),
+  ),
+  caption: [Exercises of the protocol.],
+)
+
+*Model.* Lagrangian inverse dynamics of a planar two-link arm in absolute angles $theta_u$, $theta_f$ from the downward vertical, with the load as a point mass $F_h$ at the hand. The generalized forces are
+$ Q_u = [I_u + (m_u zeta^2 + m_f + F_h) r_u^2] dot.double(theta)_u + (m_f xi + F_h) r_u r_f [dot.double(theta)_f cos(theta_f - theta_u) - dot(theta)_f^2 sin(theta_f - theta_u)] + (m_u zeta + m_f + F_h) g r_u sin theta_u $
+$ Q_f = [I_f + (m_f xi^2 + F_h) r_f^2] dot.double(theta)_f + (m_f xi + F_h) r_u r_f [dot.double(theta)_u cos(theta_f - theta_u) + dot(theta)_u^2 sin(theta_f - theta_u)] + (m_f xi + F_h) g r_f sin theta_f $
+and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ at the elbow. They are computed by a general model of bodies and zero-free-length springs and split into an inertial part (the $dot.double(theta)$ and velocity terms), a gravity part and a spring part (zero for free weights).
+
+*Corrections to the paper.* The paper's Eqs 3-4 are right, but its text calls $Q_u$ "the moment at the upper arm": read as the shoulder torque it is 36 % low (9.49 vs 14.92 N·m for the male 1 kg lateral raise at 90°); the shoulder torque is $Q_u + Q_f$. Its Eqs 5-12 print the gravity terms with the wrong sign (Eqs 7, 9), count the parallel-axis part of the inertias twice, and contain further errors in the exoskeleton terms; this report uses the corrected model throughout. The female forearm mass of Table 2 (0.63 kg) is used as printed, although de Leva's 1.38 % of 60 kg is 0.83 kg.
+
+= Results
+#for f in data.figures {
+  figure(image(f.file, width: 100%), caption: f.caption)
+}
+
+#figure(
+  table(
+    columns: 10,
+    align: (left, left, right, left, right, right, right, right, right, right),
+    table.header[Subject][Exercise][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
+    ..data.summary.map(r => (r.subject, r.exercise, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
+  ),
+  caption: [Per-condition statistics over the used reps (mean ± SD). Torques are those of the driven joint. The inertial share is the peak inertial torque over the peak total torque.],
+)
+
+#for f in data.findings [- #f
+]
+
+*Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
+
+= Repetition selection
+#figure(
+  table(
+    columns: 4,
+    align: (left, right, left, left),
+    table.header[Trial][Reps found][Used][Rejected, with the rule broken],
+    ..data.selection.map(s => (raw(s.trial), str(s.found), s.used.map(str).join(", "), if s.rejected.len() == 0 [–] else [#s.rejected.join("; ")])).flatten(),
+  ),
+  caption: [Which repetitions each trial contributes.],
+)
+
+= Provenance
+Protocol #raw(data.provenance.protocol_file), SHA-256 #raw(data.provenance.protocol_sha256). Generated #data.provenance.date by armbench #data.provenance.armbench_version.
+
+#figure(
+  table(
+    columns: 5,
+    align: (left, left, left, right, left),
+    table.header[Kind][Plugin][Version][ABI][Library],
+    ..data.provenance.plugins.map(p => (p.kind, p.name, p.version, str(p.abi), text(size: 7pt, raw(p.file)))).flatten(),
+  ),
+  caption: [Plugins used.],
+)

@@ -1,0 +1,206 @@
+//! The subcommands.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use armbench_core::output::Staged;
+use armbench_core::plan::{Study, load_study};
+use armbench_core::plugins::{Registry, search_path};
+use armbench_core::protocol::RawProtocol;
+use armbench_core::study::{self, StudyPlugins};
+use armbench_core::tables;
+
+use crate::diagnostics;
+use crate::report_data;
+
+/// Exit code for input the user must fix (protocol, plugins, configuration).
+const BAD_INPUT: u8 = 2;
+/// Exit code for a failure while running.
+const FAILED: u8 = 1;
+
+fn load(protocol: &Path) -> Result<(Study, String), ExitCode> {
+    let study = load_study(protocol).map_err(|e| {
+        diagnostics::protocol(&e);
+        ExitCode::from(BAD_INPUT)
+    })?;
+    let text = std::fs::read_to_string(protocol).unwrap_or_default();
+    Ok((study, text))
+}
+
+fn registry(study: &Study, given: &[PathBuf]) -> Registry {
+    let mut dirs = given.to_vec();
+    dirs.extend(study.plugin_dirs.iter().cloned());
+    Registry::discover(&search_path(&dirs))
+}
+
+/// Finds and configures every plugin the study names; reports every problem at its protocol field.
+fn prepare<'r>(
+    study: &Study,
+    text: &str,
+    registry: &'r Registry,
+) -> Result<StudyPlugins<'r>, ExitCode> {
+    let plugins = StudyPlugins::resolve(study, registry).map_err(|missing| {
+        for (field, e) in &missing {
+            diagnostics::at_field(&study.file, text, field, &e.to_string());
+        }
+        ExitCode::from(BAD_INPUT)
+    })?;
+    let problems = plugins.check_configs(study);
+    if !problems.is_empty() {
+        for (field, message) in &problems {
+            let field = field.split(' ').next().unwrap_or(field);
+            diagnostics::at_field(&study.file, text, field, message);
+        }
+        return Err(ExitCode::from(BAD_INPUT));
+    }
+    Ok(plugins)
+}
+
+pub fn check(protocol: &Path, plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
+    let (study, text) = load(protocol)?;
+    let registry = registry(&study, plugin_dirs);
+    let plugins = prepare(&study, &text, &registry)?;
+    println!(
+        "{}: valid: {} subjects, {} exercises, {} devices, {} trials; plugins {} {}, {}",
+        protocol.display(),
+        study.subjects.len(),
+        study.exercises.len(),
+        study.devices.len(),
+        study.trials.len(),
+        plugins.source.name,
+        plugins.source.version,
+        plugins
+            .exercises
+            .iter()
+            .chain(&plugins.models)
+            .map(|p| format!("{} {}", p.name, p.version))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    Ok(())
+}
+
+fn default_out(study: &Study) -> PathBuf {
+    study
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join("out").join(&study.id))
+}
+
+pub fn run(
+    protocol: &Path,
+    out: Option<PathBuf>,
+    plugin_dirs: &[PathBuf],
+    jobs: Option<usize>,
+) -> Result<(), ExitCode> {
+    let started = Instant::now();
+    let (study, text) = load(protocol)?;
+    let registry = registry(&study, plugin_dirs);
+    let plugins = prepare(&study, &text, &registry)?;
+    let out = out.unwrap_or_else(|| default_out(&study));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| {
+            diagnostics::plain(format!("cannot start the worker threads: {e}"));
+            ExitCode::from(FAILED)
+        })?;
+    let outcomes = pool
+        .install(|| study::run(&study, &plugins, &|_| {}))
+        .map_err(|e| {
+            diagnostics::plain(&e);
+            ExitCode::from(FAILED)
+        })?;
+    let computed = started.elapsed();
+    let failed = |what: &str, e: &dyn std::fmt::Display| {
+        diagnostics::plain(format!("{what}: {e}"));
+        ExitCode::from(FAILED)
+    };
+    let mut tables =
+        tables::build(&study, &outcomes).map_err(|e| failed("building the tables", &e))?;
+    let staged = Staged::new(&out).map_err(|e| failed("preparing the output folder", &e))?;
+    let table_dir = staged.dir().join("tables");
+    std::fs::create_dir_all(&table_dir)
+        .map_err(|e| failed(&table_dir.display().to_string(), &e))?;
+    tables
+        .write(&table_dir)
+        .map_err(|e| failed("writing the tables", &e))?;
+    let (data, figures) = report_data::build(&study, &plugins, &outcomes, &tables)
+        .map_err(|e| failed("preparing the report", &e))?;
+    armbench_report::render(staged.dir(), &data, &figures)
+        .map_err(|e| failed("rendering the report", &e))?;
+    let written = staged
+        .commit()
+        .map_err(|e| failed("finishing the output folder", &e))?;
+    for o in &outcomes {
+        for w in &o.warnings {
+            eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
+        }
+    }
+    println!(
+        "{} trials in {:.2} s (report {:.2} s): {}",
+        outcomes.len(),
+        computed.as_secs_f64(),
+        (started.elapsed() - computed).as_secs_f64(),
+        written.join("report.pdf").display()
+    );
+    Ok(())
+}
+
+pub fn schema() -> Result<(), ExitCode> {
+    let schema = schemars::schema_for!(RawProtocol);
+    match serde_json::to_string_pretty(&schema) {
+        Ok(text) => {
+            println!("{text}");
+            Ok(())
+        }
+        Err(e) => {
+            diagnostics::plain(format!("cannot encode the schema: {e}"));
+            Err(ExitCode::from(FAILED))
+        }
+    }
+}
+
+pub fn plugins(plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
+    let registry = Registry::discover(&search_path(plugin_dirs));
+    println!(
+        "{:<9} {:<24} {:<9} {:<4} file",
+        "kind", "name", "version", "abi"
+    );
+    for p in &registry.plugins {
+        println!(
+            "{:<9} {:<24} {:<9} {:<4} {}",
+            p.kind.as_str(),
+            p.name,
+            p.version,
+            p.abi_version,
+            p.path.display()
+        );
+    }
+    for p in &registry.shadowed {
+        println!(
+            "{:<9} {:<24} {:<9} {:<4} {} (shadowed by the one above)",
+            p.kind.as_str(),
+            p.name,
+            p.version,
+            p.abi_version,
+            p.path.display()
+        );
+    }
+    for e in &registry.broken {
+        eprintln!("refused: {e}");
+    }
+    if registry.plugins.is_empty() {
+        eprintln!(
+            "no plugins found; searched {}",
+            registry
+                .searched
+                .iter()
+                .map(|d| d.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}

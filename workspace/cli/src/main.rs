@@ -1,0 +1,74 @@
+//! The `armbench` command line: the imperative shell around the core. Only this crate prints.
+
+mod commands;
+mod date;
+mod diagnostics;
+mod report_data;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "armbench",
+    version,
+    about = "Upper-limb resistance-training studies: motion capture in, joint torques, statistics and a PDF report out."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a study protocol and write its report, figures and tables.
+    Run {
+        protocol: PathBuf,
+        /// Output folder (default: the protocol's report.out_dir, else reports/out/<study id>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Extra folder to search for plugins (repeatable).
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+        /// Trials run at once (default: the number of cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
+    /// Validate a protocol completely: fields, references, values and plugins, without running it.
+    Check {
+        protocol: PathBuf,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+    },
+    /// Print the JSON Schema of the protocol format.
+    Schema,
+    /// List the plugins found: kind, name, version, ABI and file.
+    Plugins {
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Run {
+            protocol,
+            out,
+            plugin_dirs,
+            jobs,
+        } => commands::run(&protocol, out, &plugin_dirs, jobs),
+        Command::Check {
+            protocol,
+            plugin_dirs,
+        } => commands::check(&protocol, &plugin_dirs),
+        Command::Schema => commands::schema(),
+        Command::Plugins { plugin_dirs } => commands::plugins(&plugin_dirs),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(code) => code,
+    }
+}

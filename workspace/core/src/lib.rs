@@ -1,0 +1,17 @@
+//! The armbench core: protocol and study plan, plugin host, signal processing, repetitions and the study tables.
+//!
+//! Functional core, imperative shell: everything here returns values or typed errors. Nothing prints.
+
+pub mod anthropometry;
+pub mod output;
+pub mod plan;
+pub mod plugins;
+pub mod protocol;
+pub mod reps;
+pub mod signal;
+pub mod study;
+pub mod tables;
+pub mod trial;
+
+/// The version of armbench, recorded in provenance.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

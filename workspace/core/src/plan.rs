@@ -1,0 +1,582 @@
+//! The resolved study: every default filled in, every reference checked, one entry per trial.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use armbench_plugin_api::{SegmentParams, SubjectParams};
+use serde_json::Value;
+use sha2::{Digest, Sha256};
+
+use crate::anthropometry::{self, SegmentRatios};
+use crate::protocol::{Cutoff, Problem, ProtocolError, RawProtocol, RawSegment, Sex, locate};
+
+pub const PROTOCOL_VERSION: u32 = 1;
+
+#[derive(Clone, Debug)]
+pub struct Subject {
+    pub params: SubjectParams,
+    /// Which values came from de Leva (1996) rather than the protocol, e.g. `forearm.mass_kg`.
+    pub defaulted: Vec<String>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Exercise {
+    pub id: String,
+    pub name: String,
+    pub plugin: String,
+    pub movement: String,
+    pub range_deg: [f64; 2],
+    pub lift_s: f64,
+    pub lower_s: f64,
+    /// The plugin's configuration, `movement` included.
+    pub config: Value,
+}
+
+#[derive(Clone, Debug)]
+pub struct Device {
+    pub id: String,
+    pub name: String,
+    pub model: String,
+    pub config: Value,
+    pub loads_kg: Vec<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Validity {
+    pub min_range_fraction: f64,
+    pub lift_s: [f64; 2],
+    pub lower_s: [f64; 2],
+    pub max_gap_s: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Processing {
+    pub filter_order: u32,
+    pub cutoff: Cutoff,
+    pub normalise_points: usize,
+    pub gravity: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Trial {
+    /// `subject/exercise/device/load`, e.g. `male/lateral-raise/dumbbell/1kg`.
+    pub id: String,
+    pub subject: usize,
+    pub exercise: usize,
+    pub device: usize,
+    pub load_kg: f64,
+    pub source_config: Value,
+    pub seed: u64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Study {
+    pub file: PathBuf,
+    pub protocol_sha256: String,
+    pub id: String,
+    pub title: String,
+    pub description: Option<String>,
+    pub reference: Option<String>,
+    pub report_title: String,
+    pub authors: Vec<String>,
+    pub out_dir: Option<PathBuf>,
+    pub subjects: Vec<Subject>,
+    pub exercises: Vec<Exercise>,
+    pub devices: Vec<Device>,
+    pub performed: u32,
+    pub analysed: u32,
+    pub validity: Validity,
+    pub processing: Processing,
+    pub rate_hz: f64,
+    pub markers: Vec<String>,
+    pub source_plugin: String,
+    pub trials: Vec<Trial>,
+    pub plugin_dirs: Vec<PathBuf>,
+}
+
+impl Study {
+    pub fn trial_subject(&self, t: &Trial) -> &Subject {
+        &self.subjects[t.subject]
+    }
+    pub fn trial_exercise(&self, t: &Trial) -> &Exercise {
+        &self.exercises[t.exercise]
+    }
+    pub fn trial_device(&self, t: &Trial) -> &Device {
+        &self.devices[t.device]
+    }
+}
+
+/// Collects problems with their places in the file.
+struct Checker<'a> {
+    text: &'a str,
+    problems: Vec<Problem>,
+}
+
+impl Checker<'_> {
+    fn fail(&mut self, path: impl Into<String>, message: impl Into<String>) {
+        let path = path.into();
+        let place = locate(self.text, &path);
+        self.problems.push(Problem {
+            message: message.into(),
+            line: place.map(|p| p.0),
+            column: place.map(|p| p.1),
+            offset: place.map(|p| p.2),
+            path,
+        });
+    }
+
+    fn unique<'i>(&mut self, section: &str, ids: impl Iterator<Item = &'i str>) {
+        let mut seen = HashSet::new();
+        for (i, id) in ids.enumerate() {
+            if !is_identifier(id) {
+                self.fail(
+                    format!("{section}[{i}].id"),
+                    format!("expected letters, digits, `-` or `_`, found `{id}`"),
+                );
+            }
+            if !seen.insert(id) {
+                self.fail(
+                    format!("{section}[{i}].id"),
+                    format!("`{id}` is used twice"),
+                );
+            }
+        }
+    }
+
+    fn window(&mut self, path: &str, w: [f64; 2]) {
+        if !(w[0].is_finite() && w[1].is_finite() && 0.0 < w[0] && w[0] < w[1]) {
+            self.fail(
+                path,
+                format!(
+                    "expected [shortest, longest] seconds with 0 < shortest < longest, found {w:?}"
+                ),
+            );
+        }
+    }
+
+    fn object(&mut self, path: &str, value: &Option<Value>) -> Value {
+        match value {
+            None | Some(Value::Null) => Value::Object(Default::default()),
+            Some(v @ Value::Object(_)) => v.clone(),
+            Some(other) => {
+                self.fail(
+                    path,
+                    format!("expected a mapping of settings, found {other}"),
+                );
+                Value::Object(Default::default())
+            }
+        }
+    }
+}
+
+fn is_identifier(id: &str) -> bool {
+    !id.is_empty()
+        && id
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+}
+
+fn segment(
+    c: &mut Checker,
+    path: &str,
+    raw: &RawSegment,
+    ratios: SegmentRatios,
+    body_mass: f64,
+    name: &str,
+    defaulted: &mut Vec<String>,
+) -> SegmentParams {
+    let length = raw.length_m.get();
+    if length >= 1.0 {
+        c.fail(
+            format!("{path}.length_m"),
+            format!("expected a segment length below 1 m, found {length} m"),
+        );
+    }
+    let mass = raw.mass_kg.map(|m| m.get()).unwrap_or_else(|| {
+        defaulted.push(format!("{name}.mass_kg"));
+        ratios.mass_fraction * body_mass
+    });
+    if mass >= 0.2 * body_mass {
+        c.fail(
+            format!("{path}.mass_kg"),
+            format!(
+                "expected less than a fifth of the body mass ({body_mass} kg), found {mass} kg"
+            ),
+        );
+    }
+    let com_ratio = raw.com_ratio.map(|v| v.get()).unwrap_or_else(|| {
+        defaulted.push(format!("{name}.com_ratio"));
+        ratios.com_ratio
+    });
+    let gyration_ratio = raw.gyration_ratio.map(|v| v.get()).unwrap_or_else(|| {
+        defaulted.push(format!("{name}.gyration_ratio"));
+        ratios.gyration_ratio
+    });
+    SegmentParams {
+        length_m: length,
+        mass_kg: mass,
+        com_ratio,
+        gyration_ratio,
+    }
+}
+
+fn seed_for(base: u64, trial_id: &str) -> u64 {
+    let digest = Sha256::new()
+        .chain_update(base.to_le_bytes())
+        .chain_update(trial_id.as_bytes())
+        .finalize();
+    let mut bytes = [0u8; 8];
+    bytes.copy_from_slice(&digest[..8]);
+    u64::from_le_bytes(bytes)
+}
+
+pub fn format_load(kg: f64) -> String {
+    format!("{kg}kg")
+}
+
+fn merge(into: &mut Value, extra: &Value) {
+    if let (Value::Object(a), Value::Object(b)) = (into, extra) {
+        for (k, v) in b {
+            a.insert(k.clone(), v.clone());
+        }
+    }
+}
+
+/// Checks a parsed protocol and builds the plan. All problems are reported together.
+pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, ProtocolError> {
+    let mut c = Checker {
+        text,
+        problems: Vec::new(),
+    };
+    if raw.armbench != PROTOCOL_VERSION {
+        c.fail(
+            "armbench",
+            format!(
+                "expected protocol version {PROTOCOL_VERSION}, found {}",
+                raw.armbench
+            ),
+        );
+    }
+    if !is_identifier(&raw.study.id) {
+        c.fail(
+            "study.id",
+            format!(
+                "expected letters, digits, `-` or `_`, found `{}`",
+                raw.study.id
+            ),
+        );
+    }
+    for (section, empty) in [
+        ("subjects", raw.subjects.is_empty()),
+        ("exercises", raw.exercises.is_empty()),
+        ("devices", raw.devices.is_empty()),
+        ("loads_kg", raw.loads_kg.is_empty()),
+        ("capture.markers", raw.capture.markers.is_empty()),
+    ] {
+        if empty {
+            c.fail(section, "expected at least one entry, found none");
+        }
+    }
+    c.unique("subjects", raw.subjects.iter().map(|s| s.id.as_str()));
+    c.unique("exercises", raw.exercises.iter().map(|s| s.id.as_str()));
+    c.unique("devices", raw.devices.iter().map(|s| s.id.as_str()));
+
+    let subjects: Vec<Subject> = raw
+        .subjects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let body = s.body_mass_kg.get();
+            let mut defaulted = Vec::new();
+            let path = format!("subjects[{i}].segments");
+            let (upper_ratios, fore_ratios) = (
+                anthropometry::upper_arm(s.sex),
+                anthropometry::forearm(s.sex),
+            );
+            let upper_arm = segment(
+                &mut c,
+                &format!("{path}.upper_arm"),
+                &s.segments.upper_arm,
+                upper_ratios,
+                body,
+                "upper_arm",
+                &mut defaulted,
+            );
+            let forearm = segment(
+                &mut c,
+                &format!("{path}.forearm"),
+                &s.segments.forearm,
+                fore_ratios,
+                body,
+                "forearm",
+                &mut defaulted,
+            );
+            let sex = match s.sex {
+                Sex::Male => "male",
+                Sex::Female => "female",
+            };
+            Subject {
+                params: SubjectParams {
+                    id: s.id.clone(),
+                    sex: sex.into(),
+                    body_mass_kg: body,
+                    upper_arm,
+                    forearm,
+                },
+                defaulted,
+            }
+        })
+        .collect();
+
+    let exercises: Vec<Exercise> = raw
+        .exercises
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let [from, to] = e.range_deg;
+            if !(from.is_finite() && to.is_finite() && (0.0..180.0).contains(&from) && from < to && to <= 180.0) {
+                c.fail(
+                    format!("exercises[{i}].range_deg"),
+                    format!("expected [start, top] degrees with 0 <= start < top <= 180, found [{from}, {to}]"),
+                );
+            }
+            let mut config = c.object(&format!("exercises[{i}].config"), &e.config);
+            merge(&mut config, &serde_json::json!({ "movement": e.movement }));
+            Exercise {
+                id: e.id.clone(),
+                name: e.name.clone(),
+                plugin: e.plugin.clone(),
+                movement: e.movement.clone(),
+                range_deg: e.range_deg,
+                lift_s: e.lift_s.get(),
+                lower_s: e.lower_s.get(),
+                config,
+            }
+        })
+        .collect();
+
+    let study_loads: Vec<f64> = raw.loads_kg.iter().map(|l| l.get()).collect();
+    let devices: Vec<Device> = raw
+        .devices
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let loads = d
+                .loads_kg
+                .as_ref()
+                .map(|l| l.iter().map(|v| v.get()).collect())
+                .unwrap_or(study_loads.clone());
+            if loads.is_empty() {
+                c.fail(
+                    format!("devices[{i}].loads_kg"),
+                    "expected at least one load, found none",
+                );
+            }
+            Device {
+                id: d.id.clone(),
+                name: d.name.clone(),
+                model: d.model.clone(),
+                config: c.object(&format!("devices[{i}].config"), &d.config),
+                loads_kg: loads,
+            }
+        })
+        .collect();
+
+    let reps = &raw.repetitions;
+    if reps.performed == 0 {
+        c.fail(
+            "repetitions.performed",
+            "expected at least 1 repetition, found 0",
+        );
+    }
+    if reps.analysed == 0 {
+        c.fail(
+            "repetitions.analysed",
+            "expected at least 1 repetition, found 0",
+        );
+    }
+    if reps.analysed > reps.performed {
+        c.fail(
+            "repetitions.analysed",
+            format!(
+                "expected at most the {} reps performed, found {}",
+                reps.performed, reps.analysed
+            ),
+        );
+    }
+    c.window("validity.lift_s", raw.validity.lift_s);
+    c.window("validity.lower_s", raw.validity.lower_s);
+
+    let rate = raw.capture.rate_hz.get();
+    let filter = &raw.processing.filter;
+    if ![2, 4, 6, 8].contains(&filter.order) {
+        c.fail(
+            "processing.filter.order",
+            format!("expected 2, 4, 6 or 8, found {}", filter.order),
+        );
+    }
+    if let Cutoff::Hz(fc) = filter.cutoff_hz {
+        let passes = f64::from(filter.order.max(2) / 2);
+        let design = fc / (2f64.sqrt() - 1.0).powf(1.0 / (2.0 * passes));
+        if design >= rate / 2.0 {
+            c.fail(
+                "processing.filter.cutoff_hz",
+                format!(
+                    "expected a cutoff below the Nyquist frequency: {fc} Hz is designed at {design:.2} Hz after the \
+                     double-pass correction, and the capture rate {rate} Hz allows below {} Hz",
+                    rate / 2.0
+                ),
+            );
+        }
+    }
+    if raw.processing.normalise_points < 2 {
+        c.fail(
+            "processing.normalise_points",
+            format!(
+                "expected at least 2, found {}",
+                raw.processing.normalise_points
+            ),
+        );
+    }
+    let mut seen = HashSet::new();
+    for (i, m) in raw.capture.markers.iter().enumerate() {
+        if m.trim().is_empty() || !seen.insert(m.as_str()) {
+            c.fail(
+                format!("capture.markers[{i}]"),
+                format!("expected a unique marker label, found `{m}`"),
+            );
+        }
+    }
+
+    let base_config = c.object("source.config", &raw.source.config);
+    for (i, t) in raw.source.trials.iter().enumerate() {
+        let check = |c: &mut Checker, field: &str, value: &Option<String>, ids: Vec<&str>| {
+            if let Some(v) = value {
+                if !ids.contains(&v.as_str()) {
+                    c.fail(
+                        format!("source.trials[{i}].{field}"),
+                        format!(
+                            "expected one of the {field} ids ({}), found `{v}`",
+                            ids.join(", ")
+                        ),
+                    );
+                }
+            }
+        };
+        check(
+            &mut c,
+            "subject",
+            &t.subject,
+            subjects.iter().map(|s| s.params.id.as_str()).collect(),
+        );
+        check(
+            &mut c,
+            "exercise",
+            &t.exercise,
+            exercises.iter().map(|s| s.id.as_str()).collect(),
+        );
+        check(
+            &mut c,
+            "device",
+            &t.device,
+            devices.iter().map(|s| s.id.as_str()).collect(),
+        );
+        if let Some(load) = t.load_kg {
+            if !devices.iter().any(|d| d.loads_kg.contains(&load.get())) {
+                c.fail(
+                    format!("source.trials[{i}].load_kg"),
+                    format!("no device is run at {} kg", load.get()),
+                );
+            }
+        }
+        if !t.config.is_object() {
+            c.fail(
+                format!("source.trials[{i}].config"),
+                format!("expected a mapping of settings, found {}", t.config),
+            );
+        }
+    }
+
+    let mut trials = Vec::new();
+    for (si, s) in subjects.iter().enumerate() {
+        for (ei, e) in exercises.iter().enumerate() {
+            for (di, d) in devices.iter().enumerate() {
+                for &load in &d.loads_kg {
+                    let id = format!("{}/{}/{}/{}", s.params.id, e.id, d.id, format_load(load));
+                    let mut config = base_config.clone();
+                    for t in &raw.source.trials {
+                        let hit = t.subject.as_ref().is_none_or(|v| *v == s.params.id)
+                            && t.exercise.as_ref().is_none_or(|v| *v == e.id)
+                            && t.device.as_ref().is_none_or(|v| *v == d.id)
+                            && t.load_kg.is_none_or(|v| v.get() == load);
+                        if hit {
+                            merge(&mut config, &t.config);
+                        }
+                    }
+                    let seed = seed_for(raw.source.seed, &id);
+                    trials.push(Trial {
+                        id,
+                        subject: si,
+                        exercise: ei,
+                        device: di,
+                        load_kg: load,
+                        source_config: config,
+                        seed,
+                    });
+                }
+            }
+        }
+    }
+
+    if !c.problems.is_empty() {
+        return Err(ProtocolError {
+            file: file.to_path_buf(),
+            text: text.to_string(),
+            problems: c.problems,
+        });
+    }
+    let dir = file.parent().unwrap_or(Path::new("."));
+    Ok(Study {
+        file: file.to_path_buf(),
+        protocol_sha256: format!("{:x}", Sha256::digest(text.as_bytes())),
+        id: raw.study.id.clone(),
+        report_title: raw
+            .report
+            .title
+            .clone()
+            .unwrap_or_else(|| raw.study.title.clone()),
+        title: raw.study.title,
+        description: raw.study.description,
+        reference: raw.study.reference,
+        authors: raw.report.authors,
+        out_dir: raw.report.out_dir.map(|d| dir.join(d)),
+        subjects,
+        exercises,
+        devices,
+        performed: reps.performed,
+        analysed: reps.analysed,
+        validity: Validity {
+            min_range_fraction: raw.validity.min_range_fraction.get(),
+            lift_s: raw.validity.lift_s,
+            lower_s: raw.validity.lower_s,
+            max_gap_s: raw.validity.max_gap_s.get(),
+        },
+        processing: Processing {
+            filter_order: filter.order,
+            cutoff: filter.cutoff_hz,
+            normalise_points: raw.processing.normalise_points as usize,
+            gravity: raw.processing.gravity.get(),
+        },
+        rate_hz: rate,
+        markers: raw.capture.markers,
+        source_plugin: raw.source.plugin,
+        trials,
+        plugin_dirs: raw.plugin_dirs.iter().map(|d| dir.join(d)).collect(),
+    })
+}
+
+/// Loads, parses and resolves a protocol file.
+pub fn load_study(file: &Path) -> Result<Study, ProtocolError> {
+    let (raw, text) = crate::protocol::load(file)?;
+    resolve(file, &text, raw)
+}

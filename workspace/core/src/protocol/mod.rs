@@ -1,0 +1,13 @@
+//! The protocol as written: serde types that mirror the YAML, the loader, and located errors.
+
+mod error;
+mod load;
+mod locate;
+mod raw;
+mod values;
+
+pub use error::{Problem, ProtocolError};
+pub use load::{load, load_str};
+pub use locate::locate;
+pub use raw::*;
+pub use values::{Cutoff, Fraction, NonNegative, Positive};

@@ -1,0 +1,284 @@
+//! The protocol exactly as written. Nothing downstream reads these types: [`crate::plan::resolve`] turns them
+//! into a checked [`crate::plan::Study`]. The JSON Schema in `protocols/schema.json` is generated from them.
+
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use super::values::{Cutoff, Fraction, NonNegative, Positive};
+
+/// A whole study: who, what, with which devices and loads, how it is captured, processed and reported.
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawProtocol {
+    /// Protocol format version. This armbench reads version 1.
+    pub armbench: u32,
+    pub study: RawStudy,
+    pub subjects: Vec<RawSubject>,
+    pub exercises: Vec<RawExercise>,
+    pub devices: Vec<RawDevice>,
+    /// Resistance levels, kg: every device is run at each, unless it lists its own.
+    pub loads_kg: Vec<Positive>,
+    pub repetitions: RawRepetitions,
+    #[serde(default)]
+    pub validity: RawValidity,
+    #[serde(default)]
+    pub processing: RawProcessing,
+    pub capture: RawCapture,
+    pub source: RawSource,
+    #[serde(default)]
+    pub report: RawReport,
+    /// Extra folders to search for plugins, relative to this file.
+    #[serde(default)]
+    pub plugin_dirs: Vec<String>,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawStudy {
+    /// Short identifier: letters, digits, `-` and `_`.
+    pub id: String,
+    pub title: String,
+    #[serde(default)]
+    pub description: Option<String>,
+    /// The publication the study reproduces, if any.
+    #[serde(default)]
+    pub reference: Option<String>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Sex {
+    Male,
+    Female,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSubject {
+    pub id: String,
+    /// Selects the de Leva (1996) table used for any segment value not given.
+    pub sex: Sex,
+    pub body_mass_kg: Positive,
+    pub segments: RawSegments,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSegments {
+    pub upper_arm: RawSegment,
+    /// Elbow to the hand point where the load is held.
+    pub forearm: RawSegment,
+}
+
+/// A segment's length and, optionally, its inertial parameters (de Leva 1996 when left out).
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSegment {
+    pub length_m: Positive,
+    #[serde(default)]
+    pub mass_kg: Option<Positive>,
+    /// Centre of mass from the proximal joint, fraction of the length.
+    #[serde(default)]
+    pub com_ratio: Option<Fraction>,
+    /// Centroidal radius of gyration, fraction of the length.
+    #[serde(default)]
+    pub gyration_ratio: Option<Fraction>,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawExercise {
+    pub id: String,
+    pub name: String,
+    /// Exercise plugin that turns markers into angles.
+    pub plugin: String,
+    /// Movement name understood by the plugin, e.g. `lateral_raise`, `front_raise`, `curl`.
+    pub movement: String,
+    /// Target range of the driving coordinate, degrees from the downward vertical: [start, top].
+    pub range_deg: [f64; 2],
+    /// Target lift duration, s.
+    pub lift_s: Positive,
+    /// Target lower duration, s.
+    pub lower_s: Positive,
+    /// Further configuration for the plugin (the host adds `movement`).
+    #[serde(default)]
+    #[schemars(with = "Option<serde_json::Map<String, serde_json::Value>>")]
+    pub config: Option<serde_json::Value>,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawDevice {
+    pub id: String,
+    pub name: String,
+    /// Model plugin that computes the joint torques.
+    pub model: String,
+    #[serde(default)]
+    #[schemars(with = "Option<serde_json::Map<String, serde_json::Value>>")]
+    pub config: Option<serde_json::Value>,
+    /// Resistance levels for this device, kg; defaults to the study's `loads_kg`.
+    #[serde(default)]
+    pub loads_kg: Option<Vec<Positive>>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Selection {
+    /// The first `analysed` valid reps in order, falling back to later reps when an early one is invalid.
+    #[default]
+    FirstValid,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawRepetitions {
+    pub performed: u32,
+    pub analysed: u32,
+    #[serde(default)]
+    pub selection: Selection,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawValidity {
+    /// A rep must cover at least this fraction of the target range.
+    #[serde(default = "defaults::min_range_fraction")]
+    pub min_range_fraction: Fraction,
+    /// Accepted lift duration, s, measured between 2 % of the rep's range above the start and the top.
+    #[serde(default = "defaults::duration_window")]
+    pub lift_s: [f64; 2],
+    /// Accepted lower duration, s, measured the same way.
+    #[serde(default = "defaults::duration_window")]
+    pub lower_s: [f64; 2],
+    /// Marker gaps up to this long are filled; longer ones invalidate the reps they touch.
+    #[serde(default = "defaults::max_gap_s")]
+    pub max_gap_s: NonNegative,
+}
+
+impl Default for RawValidity {
+    fn default() -> Self {
+        RawValidity {
+            min_range_fraction: defaults::min_range_fraction(),
+            lift_s: defaults::duration_window(),
+            lower_s: defaults::duration_window(),
+            max_gap_s: defaults::max_gap_s(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawProcessing {
+    #[serde(default)]
+    pub filter: RawFilter,
+    /// Points of a time-normalised repetition (101 gives 0, 1, …, 100 %).
+    #[serde(default = "defaults::normalise_points")]
+    pub normalise_points: u32,
+    /// m/s².
+    #[serde(default = "defaults::gravity")]
+    pub gravity: Positive,
+}
+
+impl Default for RawProcessing {
+    fn default() -> Self {
+        RawProcessing {
+            filter: RawFilter::default(),
+            normalise_points: defaults::normalise_points(),
+            gravity: defaults::gravity(),
+        }
+    }
+}
+
+/// Zero-lag Butterworth low-pass applied to the markers before anything is differentiated.
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawFilter {
+    /// Overall order after the forward and backward passes: 2, 4, 6 or 8.
+    #[serde(default = "defaults::filter_order")]
+    pub order: u32,
+    #[serde(default)]
+    pub cutoff_hz: Cutoff,
+}
+
+impl Default for RawFilter {
+    fn default() -> Self {
+        RawFilter {
+            order: defaults::filter_order(),
+            cutoff_hz: Cutoff::default(),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawCapture {
+    pub rate_hz: Positive,
+    /// Marker labels, without subject prefix.
+    pub markers: Vec<String>,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawSource {
+    /// Source plugin that provides each trial's markers.
+    pub plugin: String,
+    #[serde(default)]
+    #[schemars(with = "Option<serde_json::Map<String, serde_json::Value>>")]
+    pub config: Option<serde_json::Value>,
+    /// Base of the per-trial seeds that simulated sources use.
+    #[serde(default)]
+    pub seed: u64,
+    /// Per-trial additions to `config`: every trial the fields given match gets the config merged in.
+    #[serde(default)]
+    pub trials: Vec<RawTrialSource>,
+}
+
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawTrialSource {
+    #[serde(default)]
+    pub subject: Option<String>,
+    #[serde(default)]
+    pub exercise: Option<String>,
+    #[serde(default)]
+    pub device: Option<String>,
+    #[serde(default)]
+    pub load_kg: Option<Positive>,
+    #[schemars(with = "serde_json::Map<String, serde_json::Value>")]
+    pub config: serde_json::Value,
+}
+
+#[derive(Clone, Debug, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawReport {
+    /// Title on the report's first page; defaults to the study title.
+    #[serde(default)]
+    pub title: Option<String>,
+    #[serde(default)]
+    pub authors: Vec<String>,
+    /// Output folder, relative to this file; defaults to `reports/out/<study id>` beside the protocols folder.
+    #[serde(default)]
+    pub out_dir: Option<String>,
+}
+
+mod defaults {
+    use super::*;
+    pub fn min_range_fraction() -> Fraction {
+        Fraction(0.8)
+    }
+    pub fn duration_window() -> [f64; 2] {
+        [0.6, 1.6]
+    }
+    pub fn max_gap_s() -> NonNegative {
+        NonNegative(0.1)
+    }
+    pub fn normalise_points() -> u32 {
+        101
+    }
+    pub fn gravity() -> Positive {
+        Positive(9.81)
+    }
+    pub fn filter_order() -> u32 {
+        4
+    }
+}

@@ -1,0 +1,504 @@
+//! One trial through the pipeline: source → gap fill → low-pass → exercise → derivatives → reps → model.
+
+use armbench_plugin_api::host::{HostError, LoadedPlugin};
+use armbench_plugin_api::requests::{kinematic_columns, torque_columns};
+use armbench_plugin_api::{AnglesRequest, CaptureRequest, Table, TorqueRequest};
+
+use crate::plan::{Study, Trial};
+use crate::protocol::Cutoff;
+use crate::reps::{self, Judged};
+use crate::signal::butterworth::LowPass;
+use crate::signal::gaps::{self, GapReport};
+use crate::signal::{derivative, normalise, residual};
+
+/// The plugins a trial uses.
+pub struct TrialPlugins<'a> {
+    pub source: &'a LoadedPlugin,
+    pub exercise: &'a LoadedPlugin,
+    pub model: &'a LoadedPlugin,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum TrialError {
+    #[error("trial {trial}: {source}")]
+    Plugin { trial: String, source: HostError },
+    #[error("trial {trial}: plugin `{plugin}` returned malformed output: {message}")]
+    Output {
+        trial: String,
+        plugin: String,
+        message: String,
+    },
+    #[error("trial {trial}: {message}")]
+    Data { trial: String, message: String },
+}
+
+/// One sample of a repetition window, columnar.
+#[derive(Clone, Debug, Default)]
+pub struct RepSamples {
+    pub rep: Vec<u32>,
+    pub sample: Vec<u32>,
+    pub time_s: Vec<f64>,
+    pub percent: Vec<f64>,
+    /// θ_u, θ̇_u, θ̈_u, θ_f, θ̇_f, θ̈_f (rad, rad/s, rad/s²).
+    pub kinematics: [Vec<f64>; 6],
+    /// In the order of `torque_columns::ALL`.
+    pub torques: [Vec<f64>; 9],
+    /// Driven-joint torque from the source's noise-free kinematics, when it gave them.
+    pub driven_truth: Vec<f64>,
+    pub used: Vec<bool>,
+}
+
+/// A repetition resampled to the protocol's normalisation points.
+#[derive(Clone, Debug)]
+pub struct RepCurve {
+    pub rep: u32,
+    pub used: bool,
+    /// Driving angle, degrees.
+    pub angle_deg: Vec<f64>,
+    /// Driven-joint torque and its parts, N·m.
+    pub torque: Vec<f64>,
+    pub inertial: Vec<f64>,
+    pub gravity: Vec<f64>,
+    pub spring: Vec<f64>,
+}
+
+/// Per-rep numbers for the `reps` table.
+#[derive(Clone, Debug)]
+pub struct RepRecord {
+    pub number: u32,
+    pub judged: Judged,
+    pub onset_s: f64,
+    pub peak_s: f64,
+    pub offset_s: f64,
+    pub peak_velocity_deg_s: f64,
+    pub peak_torque: f64,
+    pub mean_torque: f64,
+    pub peak_inertial: f64,
+    pub inertia_eff: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct TrialOutcome {
+    pub trial: usize,
+    pub frames: usize,
+    pub cutoff_hz: f64,
+    pub gaps: GapReport,
+    /// `shoulder` or `elbow`.
+    pub driven_joint: String,
+    pub reps: Vec<RepRecord>,
+    pub samples: RepSamples,
+    pub curves: Vec<RepCurve>,
+    /// RMS of (recovered − noise-free) driven torque over the used reps, as a fraction of the noise-free peak.
+    pub recovery_error: Option<f64>,
+    pub warnings: Vec<String>,
+}
+
+fn data(trial: &Trial, message: impl Into<String>) -> TrialError {
+    TrialError::Data {
+        trial: trial.id.clone(),
+        message: message.into(),
+    }
+}
+
+fn output(trial: &Trial, plugin: &LoadedPlugin, message: impl Into<String>) -> TrialError {
+    TrialError::Output {
+        trial: trial.id.clone(),
+        plugin: plugin.name.clone(),
+        message: message.into(),
+    }
+}
+
+fn plugin_error(trial: &Trial) -> impl Fn(HostError) -> TrialError + '_ {
+    move |source| TrialError::Plugin {
+        trial: trial.id.clone(),
+        source,
+    }
+}
+
+/// Checks that a plugin gave `rows` values for each required column, finite wherever `allowed_nan` is false.
+fn check_columns(
+    trial: &Trial,
+    plugin: &LoadedPlugin,
+    table: &Table,
+    names: &[&str],
+    rows: usize,
+    allowed_nan: &[bool],
+) -> Result<(), TrialError> {
+    for name in names {
+        let values = table
+            .get(name)
+            .ok_or_else(|| output(trial, plugin, format!("column `{name}` is missing")))?;
+        if values.len() != rows {
+            return Err(output(
+                trial,
+                plugin,
+                format!("column `{name}` has {} rows, expected {rows}", values.len()),
+            ));
+        }
+        if let Some(i) = values
+            .iter()
+            .zip(allowed_nan)
+            .position(|(v, ok)| !v.is_finite() && !ok)
+        {
+            return Err(output(
+                trial,
+                plugin,
+                format!(
+                    "column `{name}` is {} at row {i}, where its input is complete",
+                    values[i]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn max_abs_signed(values: impl Iterator<Item = f64>) -> f64 {
+    values.filter(|v| v.is_finite()).fold(
+        0.0,
+        |best: f64, v| if v.abs() > best.abs() { v } else { best },
+    )
+}
+
+pub fn run(
+    study: &Study,
+    trial: &Trial,
+    plugins: &TrialPlugins,
+) -> Result<TrialOutcome, TrialError> {
+    let subject = &study.trial_subject(trial).params;
+    let exercise = study.trial_exercise(trial);
+    let device = study.trial_device(trial);
+    let rate = study.rate_hz;
+    let mut warnings = Vec::new();
+
+    // Source.
+    let mut source = plugins
+        .source
+        .instantiate(&trial.source_config)
+        .map_err(plugin_error(trial))?;
+    let capture = CaptureRequest {
+        trial_id: trial.id.clone(),
+        subject: subject.clone(),
+        exercise_id: exercise.id.clone(),
+        movement: exercise.movement.clone(),
+        device_id: device.id.clone(),
+        load_kg: trial.load_kg,
+        range_deg: exercise.range_deg,
+        lift_s: exercise.lift_s,
+        lower_s: exercise.lower_s,
+        repetitions: study.performed,
+        rate_hz: rate,
+        markers: study.markers.clone(),
+        seed: trial.seed,
+    };
+    let captured = source
+        .call(&capture, &Table::new())
+        .map_err(plugin_error(trial))?;
+    let frames = captured
+        .rows()
+        .map_err(|m| output(trial, plugins.source, m))?;
+    if frames < 10 {
+        return Err(data(
+            trial,
+            format!("the capture has {frames} frames; a trial needs at least 10"),
+        ));
+    }
+    if let Some(r) = captured.meta.get("rate_hz").and_then(|v| v.as_f64()) {
+        if (r - rate).abs() > 1e-9 * rate {
+            return Err(data(
+                trial,
+                format!("the capture is at {r} Hz but the protocol says {rate} Hz"),
+            ));
+        }
+    }
+
+    // Gap filling and filtering of every marker coordinate.
+    let max_run = (study.validity.max_gap_s * rate).floor() as usize;
+    let mut markers = Table::new().with_meta(serde_json::json!({ "rate_hz": rate, "units": "m" }));
+    let mut gap_report = GapReport::default();
+    for name in &study.markers {
+        for axis in ["x", "y", "z"] {
+            let column = format!("{name}.{axis}");
+            let mut values = captured
+                .get(&column)
+                .ok_or_else(|| {
+                    data(
+                        trial,
+                        format!(
+                            "marker `{name}` is missing from the capture (no `{column}` column)"
+                        ),
+                    )
+                })?
+                .to_vec();
+            gap_report += gaps::fill(&mut values, max_run);
+            markers.push(column, values);
+        }
+    }
+    let cutoff_hz = match study.processing.cutoff {
+        Cutoff::Hz(fc) => fc,
+        Cutoff::Auto => {
+            let signals: Vec<&[f64]> = markers.columns.iter().map(|(_, v)| v.as_slice()).collect();
+            residual::choose_cutoff(&signals, rate, study.processing.filter_order).ok_or_else(|| {
+                data(trial, "Winter's residual analysis found no cutoff; give processing.filter.cutoff_hz in Hz")
+            })?
+        }
+    };
+    let filter = LowPass::new(study.processing.filter_order, cutoff_hz, rate);
+    for (_, values) in &mut markers.columns {
+        filter.apply(values);
+    }
+    let missing_frame: Vec<bool> = (0..frames)
+        .map(|i| markers.columns.iter().any(|(_, v)| !v[i].is_finite()))
+        .collect();
+
+    // Exercise: generalized coordinates.
+    let mut ex = plugins
+        .exercise
+        .instantiate(&exercise.config)
+        .map_err(plugin_error(trial))?;
+    let request = AnglesRequest {
+        trial_id: trial.id.clone(),
+        movement: exercise.movement.clone(),
+        rate_hz: rate,
+    };
+    let angles = ex.call(&request, &markers).map_err(plugin_error(trial))?;
+    check_columns(
+        trial,
+        plugins.exercise,
+        &angles,
+        &["theta_u", "theta_f"],
+        frames,
+        &missing_frame,
+    )?;
+    let driving = angles
+        .meta
+        .get("driving")
+        .and_then(|v| v.as_str())
+        .unwrap_or_default()
+        .to_string();
+    let driven_joint = angles
+        .meta
+        .get("driven_joint")
+        .and_then(|v| v.as_str())
+        .unwrap_or_default()
+        .to_string();
+    if !["theta_u", "theta_f"].contains(&driving.as_str())
+        || !["shoulder", "elbow"].contains(&driven_joint.as_str())
+    {
+        return Err(output(
+            trial,
+            plugins.exercise,
+            format!(
+                "meta must name `driving` (theta_u or theta_f) and `driven_joint` (shoulder or elbow), found {}",
+                angles.meta
+            ),
+        ));
+    }
+    let kinematics = derivatives(&angles, rate);
+
+    // Repetitions on the driving coordinate.
+    let drive = if driving == "theta_u" {
+        &kinematics[0]
+    } else {
+        &kinematics[3]
+    };
+    let target = exercise.range_deg.map(f64::to_radians);
+    let windows = reps::segment(drive, target);
+    let missing = |from: usize, to: usize| {
+        (from..=to)
+            .filter(|&i| missing_frame[i] || kinematics.iter().any(|k| !k[i].is_finite()))
+            .count()
+    };
+    let mut judged = reps::judge(&windows, exercise.range_deg, rate, &study.validity, missing);
+    if judged.len() != study.performed as usize {
+        warnings.push(format!(
+            "{} reps found, {} performed per the protocol",
+            judged.len(),
+            study.performed
+        ));
+    }
+    let used = reps::select_first_valid(&mut judged, study.analysed as usize);
+    if used < study.analysed as usize {
+        warnings.push(format!(
+            "only {used} valid reps of the {} to analyse",
+            study.analysed
+        ));
+    }
+
+    // Model: torques for every frame.
+    let mut model = plugins
+        .model
+        .instantiate(&device.config)
+        .map_err(plugin_error(trial))?;
+    let torque_request = TorqueRequest {
+        trial_id: trial.id.clone(),
+        subject: subject.clone(),
+        movement: exercise.movement.clone(),
+        load_kg: trial.load_kg,
+        driven_joint: driven_joint.clone(),
+        gravity: study.processing.gravity,
+    };
+    let kin_table = kinematic_table(&kinematics);
+    let torques = model
+        .call(&torque_request, &kin_table)
+        .map_err(plugin_error(trial))?;
+    let incomplete: Vec<bool> = (0..frames)
+        .map(|i| kinematics.iter().any(|k| !k[i].is_finite()))
+        .collect();
+    check_columns(
+        trial,
+        plugins.model,
+        &torques,
+        &torque_columns::ALL,
+        frames,
+        &incomplete,
+    )?;
+    let tau: Vec<&[f64]> = torque_columns::ALL
+        .iter()
+        .map(|n| torques.get(n).unwrap_or_default())
+        .collect();
+    let driven = if driven_joint == "shoulder" { 0 } else { 4 };
+
+    // Noise-free reference, when the source knows it.
+    let truth_names: Vec<String> = kinematic_columns::ALL
+        .iter()
+        .map(|n| format!("truth.{n}"))
+        .collect();
+    let truth_torque: Option<Vec<f64>> = if truth_names.iter().all(|n| captured.get(n).is_some()) {
+        let mut truth = Table::new();
+        for (name, tname) in kinematic_columns::ALL.iter().zip(&truth_names) {
+            truth.push(*name, captured.get(tname).unwrap_or_default().to_vec());
+        }
+        let reference = model
+            .call(&torque_request, &truth)
+            .map_err(plugin_error(trial))?;
+        let name = torque_columns::ALL[driven];
+        check_columns(
+            trial,
+            plugins.model,
+            &reference,
+            &[name],
+            frames,
+            &vec![false; frames],
+        )?;
+        reference.get(name).map(<[f64]>::to_vec)
+    } else {
+        None
+    };
+
+    // Per-rep records, samples and normalised curves.
+    let points = study.processing.normalise_points;
+    let mut samples = RepSamples::default();
+    let mut curves = Vec::new();
+    let mut records = Vec::new();
+    let (mut err2, mut err_n, mut truth_peak) = (0.0, 0usize, 0.0f64);
+    for (k, r) in judged.iter().enumerate() {
+        let number = k as u32 + 1;
+        let w = r.window;
+        let span = (w.offset - w.onset).max(1) as f64;
+        for i in w.onset..=w.offset {
+            samples.rep.push(number);
+            samples.sample.push((i - w.onset) as u32);
+            samples.time_s.push(i as f64 / rate);
+            samples.percent.push(100.0 * (i - w.onset) as f64 / span);
+            for (c, k) in samples.kinematics.iter_mut().zip(&kinematics) {
+                c.push(k[i]);
+            }
+            for (c, t) in samples.torques.iter_mut().zip(&tau) {
+                c.push(t[i]);
+            }
+            samples
+                .driven_truth
+                .push(truth_torque.as_ref().map_or(f64::NAN, |t| t[i]));
+            samples.used.push(r.used);
+            if r.used {
+                if let Some(t) = &truth_torque {
+                    err2 += (tau[driven][i] - t[i]).powi(2);
+                    err_n += 1;
+                    truth_peak = truth_peak.max(t[i].abs());
+                }
+            }
+        }
+        let window = |x: &[f64]| x[w.onset..=w.offset].to_vec();
+        let torque_w = window(tau[driven]);
+        let finite: Vec<f64> = torque_w.iter().copied().filter(|v| v.is_finite()).collect();
+        records.push(RepRecord {
+            number,
+            judged: r.clone(),
+            onset_s: w.onset as f64 / rate,
+            peak_s: w.peak as f64 / rate,
+            offset_s: w.offset as f64 / rate,
+            peak_velocity_deg_s: max_abs_signed(
+                window(if driving == "theta_u" {
+                    &kinematics[1]
+                } else {
+                    &kinematics[4]
+                })
+                .into_iter(),
+            )
+            .abs()
+            .to_degrees(),
+            peak_torque: max_abs_signed(torque_w.iter().copied()),
+            mean_torque: if finite.is_empty() {
+                f64::NAN
+            } else {
+                finite.iter().sum::<f64>() / finite.len() as f64
+            },
+            peak_inertial: max_abs_signed(window(tau[driven + 1]).into_iter()),
+            inertia_eff: tau[8][w.peak],
+        });
+        if r.valid() {
+            let resample = |x: &[f64]| normalise::resample(x, w.onset, w.offset, points);
+            curves.push(RepCurve {
+                rep: number,
+                used: r.used,
+                angle_deg: resample(drive).into_iter().map(f64::to_degrees).collect(),
+                torque: resample(tau[driven]),
+                inertial: resample(tau[driven + 1]),
+                gravity: resample(tau[driven + 2]),
+                spring: resample(tau[driven + 3]),
+            });
+        }
+    }
+    let recovery_error =
+        (err_n > 0 && truth_peak > 0.0).then(|| (err2 / err_n as f64).sqrt() / truth_peak);
+    if gap_report.left_runs > 0 {
+        warnings.push(format!(
+            "{} marker gaps ({} samples) were longer than {} s and left unfilled",
+            gap_report.left_runs, gap_report.left_samples, study.validity.max_gap_s
+        ));
+    }
+    Ok(TrialOutcome {
+        trial: study
+            .trials
+            .iter()
+            .position(|t| t.id == trial.id)
+            .unwrap_or_default(),
+        frames,
+        cutoff_hz,
+        gaps: gap_report,
+        driven_joint,
+        reps: records,
+        samples,
+        curves,
+        recovery_error,
+        warnings,
+    })
+}
+
+/// θ and its first two derivatives for both coordinates.
+fn derivatives(angles: &Table, rate: f64) -> [Vec<f64>; 6] {
+    let u = angles.get("theta_u").unwrap_or_default().to_vec();
+    let f = angles.get("theta_f").unwrap_or_default().to_vec();
+    let (du, ddu) = (derivative::first(&u, rate), derivative::second(&u, rate));
+    let (df, ddf) = (derivative::first(&f, rate), derivative::second(&f, rate));
+    [u, du, ddu, f, df, ddf]
+}
+
+fn kinematic_table(k: &[Vec<f64>; 6]) -> Table {
+    let mut t = Table::new();
+    for (name, values) in kinematic_columns::ALL.iter().zip(k) {
+        t.push(*name, values.clone());
+    }
+    t
+}

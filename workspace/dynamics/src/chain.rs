@@ -1,0 +1,245 @@
+//! The general model: bodies and two-point springs attached to ground, the upper-arm link or the forearm link.
+//!
+//! For any point p(θ) the model needs its Jacobian J = ∂p/∂θ (2×2, one column per coordinate) and the bias
+//! acceleration J̇θ̇. Then, with θ = (θ_u, θ_f):
+//!   M(θ) = Σ m JᵀJ + I_c eₖeₖᵀ,  c(θ, θ̇) = Σ m Jᵀ(J̇θ̇),  G(θ) = Σ m g Jᵀŷ,  S(θ) = Σ K (J_b − J_a)ᵀ(p_b − p_a)
+//! and the generalized forces Q = M θ̈ + c + G + S. Joint torques follow from virtual work in absolute angles:
+//! τ_S δθ_u + τ_E (δθ_f − δθ_u) = Q·δθ gives τ_E = Q_f and τ_S = Q_u + Q_f.
+
+use nalgebra::{Matrix2, Vector2};
+
+use crate::geometry::{across, along};
+
+/// What a point or body is fixed to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Frame {
+    /// The lab (or the exoskeleton's fixed link 1): coordinates are absolute (x, y) with the shoulder at the origin.
+    Ground,
+    /// Turns with θ_u about the shoulder S.
+    Upper,
+    /// Turns with θ_f about the elbow E, which sits at `upper_length` along the upper arm.
+    Fore,
+}
+
+/// A point fixed to a frame. For `Upper` and `Fore`, `along` runs from the frame's joint towards the distal end
+/// and `across` in the direction of increasing angle; for `Ground` they are plain x and y.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Point {
+    pub frame: Frame,
+    pub along: f64,
+    pub across: f64,
+}
+
+impl Point {
+    pub fn on(frame: Frame, along: f64, across: f64) -> Self {
+        Point {
+            frame,
+            along,
+            across,
+        }
+    }
+}
+
+/// A rigid body: mass, centroidal inertia about the plane normal, and centre of mass.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub name: String,
+    pub mass: f64,
+    pub inertia: f64,
+    pub com: Point,
+}
+
+/// A zero-free-length spring between two points: V = ½ K |p_b − p_a|².
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spring {
+    pub name: String,
+    pub stiffness: f64,
+    pub a: Point,
+    pub b: Point,
+}
+
+/// Generalized forces (Q_u, Q_f), kept apart by origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceParts {
+    /// M θ̈ + velocity terms.
+    pub inertial: Vector2<f64>,
+    pub gravity: Vector2<f64>,
+    pub spring: Vector2<f64>,
+}
+
+impl ForceParts {
+    pub fn total(&self) -> Vector2<f64> {
+        self.inertial + self.gravity + self.spring
+    }
+}
+
+/// Net muscle moments at the shoulder and the elbow, each split by origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointTorques {
+    pub shoulder: [f64; 3],
+    pub elbow: [f64; 3],
+}
+
+impl JointTorques {
+    pub fn from_parts(parts: &ForceParts) -> Self {
+        let joint = |q: Vector2<f64>| (q[0] + q[1], q[1]);
+        let (si, ei) = joint(parts.inertial);
+        let (sg, eg) = joint(parts.gravity);
+        let (ss, es) = joint(parts.spring);
+        JointTorques {
+            shoulder: [si, sg, ss],
+            elbow: [ei, eg, es],
+        }
+    }
+
+    pub fn shoulder_total(&self) -> f64 {
+        self.shoulder.iter().sum()
+    }
+
+    pub fn elbow_total(&self) -> f64 {
+        self.elbow.iter().sum()
+    }
+}
+
+/// A planar two-link chain carrying bodies and springs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain {
+    /// S to E, m.
+    pub upper_length: f64,
+    pub gravity: f64,
+    pub bodies: Vec<Body>,
+    pub springs: Vec<Spring>,
+}
+
+impl Chain {
+    pub fn new(upper_length: f64, gravity: f64) -> Self {
+        Chain {
+            upper_length,
+            gravity,
+            bodies: Vec::new(),
+            springs: Vec::new(),
+        }
+    }
+
+    pub fn position(&self, p: &Point, q: &Vector2<f64>) -> Vector2<f64> {
+        match p.frame {
+            Frame::Ground => Vector2::new(p.along, p.across),
+            Frame::Upper => p.along * along(q[0]) + p.across * across(q[0]),
+            Frame::Fore => {
+                self.upper_length * along(q[0]) + p.along * along(q[1]) + p.across * across(q[1])
+            }
+        }
+    }
+
+    /// ∂p/∂θ, one column per coordinate.
+    pub fn jacobian(&self, p: &Point, q: &Vector2<f64>) -> Matrix2<f64> {
+        let local = |theta: f64| p.along * across(theta) - p.across * along(theta);
+        match p.frame {
+            Frame::Ground => Matrix2::zeros(),
+            Frame::Upper => Matrix2::from_columns(&[local(q[0]), Vector2::zeros()]),
+            Frame::Fore => Matrix2::from_columns(&[self.upper_length * across(q[0]), local(q[1])]),
+        }
+    }
+
+    /// J̇ θ̇: the point's acceleration when θ̈ = 0.
+    fn bias_acceleration(&self, p: &Point, q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
+        let centripetal = |theta: f64, rate: f64| {
+            -(rate * rate) * (p.along * along(theta) + p.across * across(theta))
+        };
+        match p.frame {
+            Frame::Ground => Vector2::zeros(),
+            Frame::Upper => centripetal(q[0], qd[0]),
+            Frame::Fore => {
+                -(qd[0] * qd[0]) * self.upper_length * along(q[0]) + centripetal(q[1], qd[1])
+            }
+        }
+    }
+
+    fn rotation_index(frame: Frame) -> Option<usize> {
+        match frame {
+            Frame::Ground => None,
+            Frame::Upper => Some(0),
+            Frame::Fore => Some(1),
+        }
+    }
+
+    pub fn mass_matrix(&self, q: &Vector2<f64>) -> Matrix2<f64> {
+        let mut m = Matrix2::zeros();
+        for body in &self.bodies {
+            let j = self.jacobian(&body.com, q);
+            m += body.mass * j.transpose() * j;
+            if let Some(k) = Self::rotation_index(body.com.frame) {
+                m[(k, k)] += body.inertia;
+            }
+        }
+        m
+    }
+
+    pub fn velocity_terms(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
+        self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
+            let j = self.jacobian(&body.com, q);
+            acc + body.mass * j.transpose() * self.bias_acceleration(&body.com, q, qd)
+        })
+    }
+
+    pub fn gravity_forces(&self, q: &Vector2<f64>) -> Vector2<f64> {
+        let up = Vector2::new(0.0, self.gravity);
+        self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
+            acc + body.mass * self.jacobian(&body.com, q).transpose() * up
+        })
+    }
+
+    /// ∂V/∂θ of one spring.
+    pub fn spring_force(&self, spring: &Spring, q: &Vector2<f64>) -> Vector2<f64> {
+        let stretch = self.position(&spring.b, q) - self.position(&spring.a, q);
+        let dj = self.jacobian(&spring.b, q) - self.jacobian(&spring.a, q);
+        spring.stiffness * dj.transpose() * stretch
+    }
+
+    pub fn spring_forces(&self, q: &Vector2<f64>) -> Vector2<f64> {
+        self.springs
+            .iter()
+            .fold(Vector2::zeros(), |acc, s| acc + self.spring_force(s, q))
+    }
+
+    /// Gravity plus spring potential energy, J (gravity zero at the shoulder's height).
+    pub fn potential(&self, q: &Vector2<f64>) -> f64 {
+        let gravity: f64 = self
+            .bodies
+            .iter()
+            .map(|b| b.mass * self.gravity * self.position(&b.com, q)[1])
+            .sum();
+        let springs: f64 = self
+            .springs
+            .iter()
+            .map(|s| {
+                0.5 * s.stiffness * (self.position(&s.b, q) - self.position(&s.a, q)).norm_squared()
+            })
+            .sum();
+        gravity + springs
+    }
+
+    pub fn kinetic_energy(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> f64 {
+        0.5 * qd.dot(&(self.mass_matrix(q) * qd))
+    }
+
+    /// Inverse dynamics: the generalized forces that produce θ̈ at (θ, θ̇).
+    pub fn inverse_dynamics(
+        &self,
+        q: &Vector2<f64>,
+        qd: &Vector2<f64>,
+        qdd: &Vector2<f64>,
+    ) -> ForceParts {
+        ForceParts {
+            inertial: self.mass_matrix(q) * qdd + self.velocity_terms(q, qd),
+            gravity: self.gravity_forces(q),
+            spring: self.spring_forces(q),
+        }
+    }
+
+    /// The inertia felt along a motion direction s in coordinate space, sᵀ M s: s = (1, 1) is the straight arm
+    /// turning about the shoulder, s = (0, 1) the forearm turning about the elbow.
+    pub fn inertia_along(&self, q: &Vector2<f64>, s: &Vector2<f64>) -> f64 {
+        s.dot(&(self.mass_matrix(q) * s))
+    }
+}

@@ -1,0 +1,214 @@
+//! The general model against the corrected closed forms of `docs/model.md`, written out here independently.
+
+use nalgebra::Vector2;
+
+use crate::GRAVITY as G;
+use crate::arm::{HandLoad, Segment, two_link_arm};
+use crate::chain::{Body, Chain, Frame, JointTorques, Point, Spring};
+
+/// Table 2, male: 280/352 mm, 2.09/1.25 kg, COM 0.5772/0.4574, radius of gyration 28.5/27.6 %.
+fn male() -> (Segment, Segment) {
+    let seg = |l: f64, m: f64, c: f64, k: f64| Segment {
+        length: l,
+        mass: m,
+        com_ratio: c,
+        inertia: m * (k * l).powi(2),
+    };
+    (
+        seg(0.280, 2.09, 0.5772, 0.285),
+        seg(0.352, 1.25, 0.4574, 0.276),
+    )
+}
+
+/// model.md's Q_u and Q_f (printed Eqs 3-4, which are right), transcribed term by term.
+fn closed_form(u: &Segment, f: &Segment, fh: f64, i_f: f64, q: [f64; 6]) -> (f64, f64) {
+    let [tu, wu, au, tf, wf, af] = q;
+    let (ru, rf, z, x) = (u.length, f.length, u.com_ratio, f.com_ratio);
+    let (mu, mf) = (u.mass, f.mass);
+    let qu = (u.inertia + (mu * z * z + mf + fh) * ru * ru) * au
+        + (mf * x + fh) * ru * rf * (af * (tf - tu).cos() - wf * wf * (tf - tu).sin())
+        + (mu * z + mf + fh) * G * ru * tu.sin();
+    let qf = (f.inertia + i_f + (mf * x * x + fh) * rf * rf) * af
+        + (mf * x + fh) * ru * rf * (au * (tf - tu).cos() + wu * wu * (tf - tu).sin())
+        + (mf * x + fh) * G * rf * tf.sin();
+    (qu, qf)
+}
+
+fn states() -> Vec<[f64; 6]> {
+    // A spread of angles, rates and accelerations, including the straight arm and the curl.
+    let mut out = Vec::new();
+    for i in 0..40 {
+        let s = i as f64;
+        out.push([
+            (0.37 * s).sin() * 1.6,
+            (0.91 * s).cos() * 3.0,
+            (1.3 * s).sin() * 12.0,
+            (0.53 * s).cos() * 2.1,
+            (0.29 * s).sin() * 4.0,
+            (0.77 * s).cos() * 15.0,
+        ]);
+    }
+    out
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
+}
+
+#[test]
+fn general_model_equals_closed_form_at_arbitrary_states() {
+    let (u, f) = male();
+    for fh in [0.0, 1.0, 3.0] {
+        let chain = two_link_arm(
+            u,
+            f,
+            Some(HandLoad {
+                mass: fh,
+                inertia: 0.002,
+            }),
+            G,
+        );
+        for s in states() {
+            let (qu, qf) = closed_form(&u, &f, fh, 0.002, s);
+            let parts = chain.inverse_dynamics(
+                &Vector2::new(s[0], s[3]),
+                &Vector2::new(s[1], s[4]),
+                &Vector2::new(s[2], s[5]),
+            );
+            let total = parts.total();
+            assert!(close(total[0], qu, 1e-12), "Q_u {} vs {qu}", total[0]);
+            assert!(close(total[1], qf, 1e-12), "Q_f {} vs {qf}", total[1]);
+        }
+    }
+}
+
+#[test]
+fn straight_arm_and_curl_special_cases() {
+    let (u, f) = male();
+    let fh = 3.0;
+    let chain = two_link_arm(
+        u,
+        f,
+        Some(HandLoad {
+            mass: fh,
+            inertia: 0.0,
+        }),
+        G,
+    );
+    let (ru, rf, z, x) = (u.length, f.length, u.com_ratio, f.com_ratio);
+    for s in states() {
+        let (th, w, a) = (s[0], s[1], s[2]);
+        let parts = chain.inverse_dynamics(
+            &Vector2::new(th, th),
+            &Vector2::new(w, w),
+            &Vector2::new(a, a),
+        );
+        let tau = JointTorques::from_parts(&parts);
+        let inertia = u.inertia
+            + f.inertia
+            + u.mass * (z * ru).powi(2)
+            + f.mass * (ru + x * rf).powi(2)
+            + fh * (ru + rf).powi(2);
+        let lever = u.mass * z * ru + f.mass * (ru + x * rf) + fh * (ru + rf);
+        assert!(close(
+            tau.shoulder_total(),
+            inertia * a + G * th.sin() * lever,
+            1e-12
+        ));
+        assert!(close(tau.shoulder[0], inertia * a, 1e-12));
+        // With θ_f = θ_u the velocity terms cancel, so the inertia along (1, 1) is the bracket above.
+        assert!(close(
+            chain.inertia_along(&Vector2::new(th, th), &Vector2::new(1.0, 1.0)),
+            inertia,
+            1e-12
+        ));
+
+        let parts = chain.inverse_dynamics(
+            &Vector2::new(0.0, th),
+            &Vector2::new(0.0, w),
+            &Vector2::new(0.0, a),
+        );
+        let tau = JointTorques::from_parts(&parts);
+        let curl = (f.inertia + (f.mass * x * x + fh) * rf * rf) * a
+            + (f.mass * x + fh) * G * rf * th.sin();
+        assert!(close(tau.elbow_total(), curl, 1e-12));
+    }
+}
+
+#[test]
+fn peak_lateral_raise_torque_male_1kg_is_the_papers_static_value() {
+    // model.md: τ_S = 14.92 N·m at 90° with θ̈ = 0 (the top of a minimum-jerk lift), male, 1 kg.
+    let (u, f) = male();
+    let chain = two_link_arm(
+        u,
+        f,
+        Some(HandLoad {
+            mass: 1.0,
+            inertia: 0.0,
+        }),
+        G,
+    );
+    let half_pi = std::f64::consts::FRAC_PI_2;
+    let parts = chain.inverse_dynamics(
+        &Vector2::new(half_pi, half_pi),
+        &Vector2::zeros(),
+        &Vector2::zeros(),
+    );
+    let tau = JointTorques::from_parts(&parts).shoulder_total();
+    assert!((tau - 14.92).abs() < 0.005, "{tau}");
+}
+
+#[test]
+fn spring_torque_is_the_derivative_of_its_potential() {
+    let mut chain = Chain::new(0.28, G);
+    chain.springs.push(Spring {
+        name: "ground to forearm".into(),
+        stiffness: 690.0,
+        a: Point::on(Frame::Ground, 0.03, 0.12),
+        b: Point::on(Frame::Fore, -0.15, 0.02),
+    });
+    chain.springs.push(Spring {
+        name: "upper to forearm".into(),
+        stiffness: 490.0,
+        a: Point::on(Frame::Upper, 0.1, -0.01),
+        b: Point::on(Frame::Fore, 0.3, 0.0),
+    });
+    let h = 1e-6;
+    for s in states() {
+        let q = Vector2::new(s[0], s[3]);
+        let analytic = chain.spring_forces(&q);
+        for k in 0..2 {
+            let mut dq = Vector2::zeros();
+            dq[k] = h;
+            let numeric = (chain.potential(&(q + dq)) - chain.potential(&(q - dq))) / (2.0 * h);
+            assert!(
+                close(analytic[k], numeric, 1e-7),
+                "coordinate {k}: {} vs {numeric}",
+                analytic[k]
+            );
+        }
+    }
+}
+
+#[test]
+fn balancer_with_k_a_b_equal_w_l_cancels_the_weight_at_every_angle() {
+    let (mass, lever, a, b) = (2.0, 0.3, 0.12, 0.25);
+    let mut chain = Chain::new(0.28, G);
+    chain.bodies.push(Body {
+        name: "weight".into(),
+        mass,
+        inertia: 0.0,
+        com: Point::on(Frame::Upper, lever, 0.0),
+    });
+    chain.springs.push(Spring {
+        name: "balancer".into(),
+        stiffness: mass * G * lever / (a * b),
+        a: Point::on(Frame::Ground, 0.0, a),
+        b: Point::on(Frame::Upper, b, 0.0),
+    });
+    for i in 0..=36 {
+        let q = Vector2::new(i as f64 * 10f64.to_radians(), 0.0);
+        let net = chain.gravity_forces(&q) + chain.spring_forces(&q);
+        assert!(net.norm() < 1e-12, "{} at {i}0°", net.norm());
+    }
+}

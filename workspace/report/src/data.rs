@@ -1,0 +1,168 @@
+//! What the report shows, as plain serializable data. It is written beside the PDF as `data.json`, which the
+//! Typst template reads, so a user can edit `report.typ` and recompile it with the stock `typst` CLI.
+
+use serde::Serialize;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ReportData {
+    pub title: String,
+    pub authors: Vec<String>,
+    pub study: StudyInfo,
+    pub provenance: Provenance,
+    pub subjects: Vec<SubjectRow>,
+    pub methods: Methods,
+    pub summary: Vec<SummaryEntry>,
+    pub selection: Vec<SelectionEntry>,
+    pub figures: Vec<FigureEntry>,
+    pub recovery: Recovery,
+    pub findings: Vec<String>,
+}
+
+impl ReportData {
+    /// (year, month, day) of `provenance.date`, for Typst's `today`.
+    pub fn generated_date(&self) -> (i32, u8, u8) {
+        let mut parts = self
+            .provenance
+            .date
+            .split('-')
+            .map(|p| p.parse::<i64>().unwrap_or(1));
+        let y = parts.next().unwrap_or(2000) as i32;
+        let m = parts.next().unwrap_or(1).clamp(1, 12) as u8;
+        let d = parts.next().unwrap_or(1).clamp(1, 31) as u8;
+        (y, m, d)
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyInfo {
+    pub id: String,
+    pub title: String,
+    pub description: Option<String>,
+    pub reference: Option<String>,
+    pub trials: usize,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Provenance {
+    pub armbench_version: String,
+    pub protocol_file: String,
+    pub protocol_sha256: String,
+    /// ISO date, YYYY-MM-DD (UTC).
+    pub date: String,
+    pub plugins: Vec<PluginEntry>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PluginEntry {
+    pub kind: String,
+    pub name: String,
+    pub version: String,
+    pub abi: u32,
+    pub file: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SegmentRow {
+    pub length_mm: f64,
+    pub mass_kg: f64,
+    pub com_ratio: f64,
+    pub gyration_ratio: f64,
+    /// Centroidal, kg·m².
+    pub inertia_kg_m2: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SubjectRow {
+    pub id: String,
+    pub sex: String,
+    pub body_mass_kg: f64,
+    pub upper_arm: SegmentRow,
+    pub forearm: SegmentRow,
+    pub defaulted: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Methods {
+    pub rate_hz: f64,
+    pub markers: Vec<String>,
+    pub filter_order: u32,
+    /// How the cutoff was set, in words.
+    pub cutoff: String,
+    pub max_gap_s: f64,
+    pub min_range_fraction: f64,
+    pub lift_s: [f64; 2],
+    pub lower_s: [f64; 2],
+    pub performed: u32,
+    pub analysed: u32,
+    pub normalise_points: usize,
+    pub gravity: f64,
+    pub exercises: Vec<ExerciseRow>,
+    pub devices: Vec<DeviceRow>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ExerciseRow {
+    pub id: String,
+    pub name: String,
+    pub movement: String,
+    pub range_deg: [f64; 2],
+    pub lift_s: f64,
+    pub lower_s: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceRow {
+    pub id: String,
+    pub name: String,
+    pub model: String,
+    pub loads_kg: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SummaryEntry {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub joint: String,
+    pub n_used: usize,
+    pub peak_torque: MeanSd,
+    pub mean_torque: MeanSd,
+    pub range_deg: MeanSd,
+    pub peak_velocity_deg_s: MeanSd,
+    /// Peak inertial torque over peak total torque, mean over the used reps.
+    pub inertial_share: f64,
+    pub inertia_eff_kg_m2: f64,
+    pub cutoff_hz: f64,
+    pub recovery_rms_pct: Option<f64>,
+}
+
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct MeanSd {
+    pub mean: f64,
+    /// `None` when fewer than two reps were used.
+    pub sd: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SelectionEntry {
+    pub trial: String,
+    pub found: usize,
+    pub used: Vec<u32>,
+    /// `rep N: reason` for every rejected rep.
+    pub rejected: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FigureEntry {
+    pub file: String,
+    pub caption: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Recovery {
+    /// RMS error of the recovered driven-joint torque, % of the noise-free peak: mean and worst trial.
+    pub mean_pct: Option<f64>,
+    pub max_pct: Option<f64>,
+    pub worst_trial: Option<String>,
+}

@@ -1,0 +1,68 @@
+//! The report: figures drawn with plotters as SVG, and the embedded Typst compiler that turns the study's data
+//! into a PDF. It knows nothing of polars or plugins: it renders the plain [`ReportData`] it is given.
+
+mod data;
+mod figures;
+mod world;
+
+pub use data::*;
+pub use figures::{CurveSeries, TorquePanel, torque_figure};
+
+use std::path::Path;
+
+/// The Typst source of the report; it reads `data.json` and the figures beside it.
+pub const TEMPLATE: &str = include_str!("../../../reports/templates/study-report.typ");
+
+/// Wraps one figure as a standalone page the width of a journal's double column.
+const FIGURE_PAGE: &str =
+    "#set page(width: 17.4cm, height: auto, margin: 2mm)\n#image(sys.inputs.figure, width: 100%)\n";
+
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error("the report could not be compiled:\n{0}")]
+    Typst(String),
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    #[error("figure `{name}`: {message}")]
+    Figure { name: String, message: String },
+}
+
+fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
+    move |e| ReportError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// Writes `report.typ`, `data.json`, `figures/*.svg`, `figures/*.pdf` and `report.pdf` into `dir`.
+pub fn render(
+    dir: &Path,
+    data: &ReportData,
+    figures: &[(String, String)],
+) -> Result<(), ReportError> {
+    let figure_dir = dir.join("figures");
+    std::fs::create_dir_all(&figure_dir).map_err(io(&figure_dir))?;
+    let json = serde_json::to_string_pretty(data).map_err(|e| ReportError::Io {
+        path: "data.json".into(),
+        message: e.to_string(),
+    })?;
+    let mut files: Vec<(String, Vec<u8>)> = vec![("data.json".into(), json.clone().into_bytes())];
+    for (name, svg) in figures {
+        let rel = format!("figures/{name}.svg");
+        std::fs::write(dir.join(&rel), svg).map_err(io(&dir.join(&rel)))?;
+        files.push((rel.clone(), svg.clone().into_bytes()));
+        let single = world::compile(
+            FIGURE_PAGE,
+            &files,
+            &[("figure", &rel)],
+            data.generated_date(),
+        )?;
+        let pdf = dir.join(format!("figures/{name}.pdf"));
+        std::fs::write(&pdf, single).map_err(io(&pdf))?;
+    }
+    std::fs::write(dir.join("data.json"), &json).map_err(io(&dir.join("data.json")))?;
+    std::fs::write(dir.join("report.typ"), TEMPLATE).map_err(io(&dir.join("report.typ")))?;
+    let pdf = world::compile(TEMPLATE, &files, &[], data.generated_date())?;
+    std::fs::write(dir.join("report.pdf"), pdf).map_err(io(&dir.join("report.pdf")))?;
+    Ok(())
+}
