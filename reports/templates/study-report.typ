@@ -40,7 +40,7 @@
   #v(0.2em)
   #if data.authors.len() > 0 { text(size: 11pt, data.authors.join(", ")) }
   #v(0.2em)
-  #text(size: 9pt, fill: luma(70))[Study `#data.study.id` · #data.study.trials trials · generated #data.provenance.date by armbench #data.provenance.armbench_version]
+  #text(size: 9pt, fill: luma(70))[Study #raw(data.study.id) · #data.study.trials trials · generated #data.provenance.date by armbench #data.provenance.armbench_version]
 ]
 
 = Study
@@ -52,12 +52,12 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 = Subjects
 #figure(
   table(
-    columns: 11,
-    align: (left, left, right, left, right, right, right, right, right, right, left),
-    table.header[Subject][Sex][Body mass (kg)][Segment][Length (mm)][Mass (kg)][COM ratio][Radius of gyration ratio][$I_"cm"$ (kg·m²)][][Defaults],
+    columns: 10,
+    align: (left, left, right, left, right, right, right, right, right, left),
+    table.header[Subject][Sex][Body mass (kg)][Segment][Length (mm)][Mass (kg)][COM ratio][Gyration ratio][$I_"cm"$ (kg·m²)][Source],
     ..data.subjects.map(s => (
-      (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), [], if s.defaulted.len() == 0 [given] else [#s.defaulted.join(", ") from de Leva (1996)]),
-      ([], [], [], "forearm", num(s.forearm.length_mm, digits: 0), num(s.forearm.mass_kg), num(s.forearm.com_ratio, digits: 4), num(s.forearm.gyration_ratio, digits: 3), num(s.forearm.inertia_kg_m2, digits: 5), [], []),
+      (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), if s.defaulted.len() == 0 [given] else [#s.defaulted.join(", ") from de Leva (1996)]),
+      ([], [], [], "forearm", num(s.forearm.length_mm, digits: 0), num(s.forearm.mass_kg), num(s.forearm.com_ratio, digits: 4), num(s.forearm.gyration_ratio, digits: 3), num(s.forearm.inertia_kg_m2, digits: 5), []),
     )).flatten(),
   ),
   caption: [Anthropometric parameters used in the analysis (the paper's Table 2). Centroidal inertia $I_"cm" = m (k r)^2$. The forearm runs from the elbow to the hand point where the load is held.],
@@ -81,8 +81,8 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 )
 
 *Model.* Lagrangian inverse dynamics of a planar two-link arm in absolute angles $theta_u$, $theta_f$ from the downward vertical, with the load as a point mass $F_h$ at the hand. The generalized forces are
-$ Q_u = [I_u + (m_u zeta^2 + m_f + F_h) r_u^2] dot.double(theta)_u + (m_f xi + F_h) r_u r_f [dot.double(theta)_f cos(theta_f - theta_u) - dot(theta)_f^2 sin(theta_f - theta_u)] + (m_u zeta + m_f + F_h) g r_u sin theta_u $
-$ Q_f = [I_f + (m_f xi^2 + F_h) r_f^2] dot.double(theta)_f + (m_f xi + F_h) r_u r_f [dot.double(theta)_u cos(theta_f - theta_u) + dot(theta)_u^2 sin(theta_f - theta_u)] + (m_f xi + F_h) g r_f sin theta_f $
+$ Q_u = & [I_u + (m_u zeta^2 + m_f + F_h) r_u^2] dot.double(theta)_u \ & + (m_f xi + F_h) r_u r_f [dot.double(theta)_f cos(theta_f - theta_u) - dot(theta)_f^2 sin(theta_f - theta_u)] \ & + (m_u zeta + m_f + F_h) g r_u sin theta_u $
+$ Q_f = & [I_f + (m_f xi^2 + F_h) r_f^2] dot.double(theta)_f \ & + (m_f xi + F_h) r_u r_f [dot.double(theta)_u cos(theta_f - theta_u) + dot(theta)_u^2 sin(theta_f - theta_u)] \ & + (m_f xi + F_h) g r_f sin theta_f $
 and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ at the elbow. They are computed by a general model of bodies and zero-free-length springs and split into an inertial part (the $dot.double(theta)$ and velocity terms), a gravity part and a spring part (zero for free weights).
 
 *Corrections to the paper.* The paper's Eqs 3-4 are right, but its text calls $Q_u$ "the moment at the upper arm": read as the shoulder torque it is 36 % low (9.49 vs 14.92 N·m for the male 1 kg lateral raise at 90°); the shoulder torque is $Q_u + Q_f$. Its Eqs 5-12 print the gravity terms with the wrong sign (Eqs 7, 9), count the parallel-axis part of the inertias twice, and contain further errors in the exoskeleton terms; this report uses the corrected model throughout. The female forearm mass of Table 2 (0.63 kg) is used as printed, although de Leva's 1.38 % of 60 kg is 0.83 kg.

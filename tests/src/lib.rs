@@ -1,1 +1,68 @@
-//! End-to-end tests live in tests/*.rs.
+//! Helpers for the end-to-end tests: the real `armbench` binary and plugins, built by
+//! `cargo build --workspace` before `cargo test --workspace`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+/// The bundled protocol.
+pub fn bundled() -> PathBuf {
+    root().join("protocols").join("wu-chen-2014.yaml")
+}
+
+/// The folder holding the test binary's `armbench` and plugin libraries (target/debug).
+pub fn build_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("test executable path");
+    exe.parent()
+        .and_then(Path::parent)
+        .map(Path::to_path_buf)
+        .expect("target folder")
+}
+
+pub fn armbench(args: &[&str]) -> Output {
+    let bin = build_dir().join(format!("armbench{}", std::env::consts::EXE_SUFFIX));
+    assert!(
+        bin.exists(),
+        "{} is missing: run `cargo build --workspace` before the tests",
+        bin.display()
+    );
+    Command::new(bin)
+        .args(args)
+        .current_dir(root())
+        .env_remove("ARMBENCH_PLUGIN_PATH")
+        .output()
+        .expect("armbench runs")
+}
+
+/// The bundled protocol with each `(from, to)` replaced once, written to `dir/name`.
+pub fn variant(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
+    let mut text = std::fs::read_to_string(bundled()).expect("bundled protocol");
+    for (from, to) in edits {
+        assert!(
+            text.contains(from),
+            "the bundled protocol no longer contains {from:?}"
+        );
+        text = text.replacen(from, to, 1);
+    }
+    let path = dir.join(name);
+    std::fs::write(&path, text).expect("write variant");
+    path
+}
+
+/// 1-based line of the first occurrence of `needle` in the file.
+pub fn line_of(path: &Path, needle: &str) -> usize {
+    let text = std::fs::read_to_string(path).expect("read");
+    let at = text.find(needle).expect("needle present");
+    text[..at].matches('\n').count() + 1
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}

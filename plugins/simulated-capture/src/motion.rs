@@ -140,7 +140,8 @@ fn driving_at(plan: &Plan, t: f64) -> (f64, f64, f64) {
 }
 
 pub fn sample(plan: &Plan, rate_hz: f64) -> Kinematics {
-    let frames = (plan.duration * rate_hz).ceil() as usize + 1;
+    // The tolerance keeps a duration that is a whole number of frames (13.6 s × 100 Hz) from gaining one.
+    let frames = (plan.duration * rate_hz - 1e-9).ceil() as usize + 1;
     let mut driving: [Vec<f64>; 3] = Default::default();
     for i in 0..frames {
         let (p, v, a) = driving_at(plan, i as f64 / rate_hz);

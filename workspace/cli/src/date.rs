@@ -33,7 +33,7 @@ mod tests {
     #[test]
     fn known_days() {
         assert_eq!(super::civil_from_days(0), (1970, 1, 1));
-        assert_eq!(super::civil_from_days(20_800), (2026, 12, 12));
+        assert_eq!(super::civil_from_days(20_799), (2026, 12, 12));
         assert_eq!(super::civil_from_days(11_016), (2000, 2, 29));
     }
 }

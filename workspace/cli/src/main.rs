@@ -53,6 +53,10 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // One message, one line: wrapped messages cannot be searched or copied.
+    let _ = miette::set_hook(Box::new(|_| {
+        Box::new(miette::MietteHandlerOpts::new().wrap_lines(false).build())
+    }));
     let outcome = match cli.command {
         Command::Run {
             protocol,

@@ -50,8 +50,9 @@ fn range_of(panels: &[TorquePanel]) -> (f64, f64) {
             }
         }
     }
-    let pad = 0.06 * (hi - lo).max(1.0);
-    (lo - pad, hi + pad)
+    let span = (hi - lo).max(1.0);
+    // Headroom above the curves keeps the legend clear of them.
+    (lo - 0.06 * span, hi + 0.42 * span)
 }
 
 /// One SVG with the panels side by side and a shared y range, so loads and subjects compare at a glance.
@@ -82,6 +83,8 @@ pub fn torque_figure(panels: &[TorquePanel]) -> Result<String, String> {
                 .light_line_style(RGBColor(235, 235, 235))
                 .x_labels(6)
                 .y_labels(7)
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| format!("{v:.0}"))
                 .draw()
                 .map_err(|e| e.to_string())?;
             for (k, s) in panel.series.iter().enumerate() {
@@ -140,7 +143,7 @@ pub fn torque_figure(panels: &[TorquePanel]) -> Result<String, String> {
             }
             chart
                 .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
+                .position(SeriesLabelPosition::UpperMiddle)
                 .label_font((FONT, 14))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(190, 190, 190))

@@ -1,0 +1,85 @@
+//! The plugin boundary: versions checked first, panics and malformed output contained, all named.
+
+use armbench_e2e::{armbench, build_dir, stderr, variant};
+use armbench_plugin_api::host::{self, HostError};
+
+fn library(stem: &str) -> std::path::PathBuf {
+    build_dir().join(format!(
+        "{}{stem}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ))
+}
+
+#[test]
+fn a_wrong_abi_version_is_refused_naming_the_file_and_both_versions() {
+    let path = library("armbench_fixture_wrong_abi");
+    match host::open(&path) {
+        Err(HostError::AbiMismatch {
+            path: p,
+            found: 999,
+            expected: 1,
+        }) => assert_eq!(p, path),
+        other => panic!("expected an ABI mismatch, got {other:?}"),
+    }
+    let o = armbench(&["plugins"]);
+    assert!(o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains(&path.display().to_string())
+            && err.contains("version 999")
+            && err.contains("version 1"),
+        "{err}"
+    );
+    let listed = String::from_utf8_lossy(&o.stdout).into_owned();
+    for name in ["simulated-capture", "upper-limb-exercises", "free-weight"] {
+        assert!(listed.contains(name), "{listed}");
+    }
+}
+
+#[test]
+fn panics_and_malformed_output_become_errors_naming_plugin_and_trial() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (mode, expected) in [
+        (
+            "panic",
+            "plugin `misbehaving` panicked: the misbehaving plugin panics on purpose",
+        ),
+        (
+            "short",
+            "plugin `misbehaving` returned malformed output: column `tau_shoulder` has",
+        ),
+        (
+            "nan",
+            "plugin `misbehaving` returned malformed output: column `tau_shoulder` is NaN at row 0",
+        ),
+    ] {
+        let protocol = variant(
+            dir.path(),
+            &format!("{mode}.yaml"),
+            &[(
+                "    model: free-weight\n",
+                &format!("    model: misbehaving\n    config: {{ mode: {mode} }}\n"),
+            )],
+        );
+        let out = dir.path().join(format!("out-{mode}"));
+        let o = armbench(&[
+            "run",
+            protocol.to_str().expect("utf-8"),
+            "--out",
+            out.to_str().expect("utf-8"),
+        ]);
+        let err = stderr(&o);
+        // Exit code 1 is a contained failure; an abort would be a signal with no code.
+        assert_eq!(o.status.code(), Some(1), "{mode}: {err}");
+        assert!(
+            err.contains(expected),
+            "{mode}: expected {expected:?} in:\n{err}"
+        );
+        assert!(
+            err.contains("trial ") && err.contains("/dumbbell/"),
+            "{mode}: the trial is not named:\n{err}"
+        );
+        assert!(!out.exists(), "{mode}: output left behind");
+    }
+}
