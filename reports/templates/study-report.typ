@@ -119,7 +119,10 @@ and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ 
 )
 
 = Provenance
-Protocol #raw(data.provenance.protocol_file), SHA-256 #raw(data.provenance.protocol_sha256). Generated #data.provenance.date by armbench #data.provenance.armbench_version.
+#set par(justify: false)
+/ Protocol: #raw(data.provenance.protocol_file)
+/ SHA-256: #raw(data.provenance.protocol_sha256)
+/ Generated: #data.provenance.date by armbench #data.provenance.armbench_version
 
 #figure(
   table(

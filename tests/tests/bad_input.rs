@@ -140,3 +140,22 @@ fn a_missing_protocol_file_is_named() {
         stderr(&o)
     );
 }
+
+#[test]
+fn the_committed_schema_is_the_one_the_types_generate() {
+    let o = armbench(&["schema"]);
+    assert!(o.status.success());
+    let committed = std::fs::read_to_string(armbench_e2e::root().join("protocols/schema.json"))
+        .expect("schema.json");
+    assert_eq!(
+        String::from_utf8_lossy(&o.stdout).trim(),
+        committed.trim(),
+        "protocols/schema.json is stale: run `armbench schema > protocols/schema.json`"
+    );
+    let schema: serde_json::Value = serde_json::from_str(&committed).expect("json");
+    assert_eq!(
+        schema["additionalProperties"],
+        serde_json::json!(false),
+        "unknown fields must be refused"
+    );
+}

@@ -72,6 +72,8 @@ impl Model for FreeWeight {
         }
         let rows = kinematics.rows()?;
         let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); col::ALL.len()];
+        // One row across six columns: an index reads plainer than six zipped iterators.
+        #[allow(clippy::needless_range_loop)]
         for i in 0..rows {
             let q = Vector2::new(inputs[0][i], inputs[3][i]);
             let qd = Vector2::new(inputs[1][i], inputs[4][i]);

@@ -42,7 +42,7 @@ fn prepare<'r>(
 ) -> Result<StudyPlugins<'r>, ExitCode> {
     let plugins = StudyPlugins::resolve(study, registry).map_err(|missing| {
         for (field, e) in &missing {
-            diagnostics::at_field(&study.file, text, field, &e.to_string());
+            diagnostics::at_field(&study.file, text, field, e);
         }
         ExitCode::from(BAD_INPUT)
     })?;
@@ -61,22 +61,24 @@ pub fn check(protocol: &Path, plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
     let (study, text) = load(protocol)?;
     let registry = registry(&study, plugin_dirs);
     let plugins = prepare(&study, &text, &registry)?;
+    let mut names: Vec<String> = Vec::new();
+    for p in std::iter::once(plugins.source)
+        .chain(plugins.exercises.iter().copied())
+        .chain(plugins.models.iter().copied())
+    {
+        let name = format!("{} {} ({})", p.name, p.version, p.kind);
+        if !names.contains(&name) {
+            names.push(name);
+        }
+    }
     println!(
-        "{}: valid: {} subjects, {} exercises, {} devices, {} trials; plugins {} {}, {}",
+        "{}: valid: {} subjects, {} exercises, {} devices, {} trials; plugins: {}",
         protocol.display(),
         study.subjects.len(),
         study.exercises.len(),
         study.devices.len(),
         study.trials.len(),
-        plugins.source.name,
-        plugins.source.version,
-        plugins
-            .exercises
-            .iter()
-            .chain(&plugins.models)
-            .map(|p| format!("{} {}", p.name, p.version))
-            .collect::<Vec<_>>()
-            .join(", "),
+        names.join(", "),
     );
     Ok(())
 }

@@ -113,7 +113,11 @@ pub fn build(
                     joint = o.driven_joint.clone();
                 }
                 panels.push(TorquePanel {
-                    title: format!("{} ({})", subject.params.id, subject.params.sex),
+                    title: if subject.params.id == subject.params.sex {
+                        format!("Subject: {}", subject.params.id)
+                    } else {
+                        format!("Subject: {} ({})", subject.params.id, subject.params.sex)
+                    },
                     y_label: format!("{}{} torque (N·m)", joint[..1].to_uppercase(), &joint[1..]),
                     series,
                 });
@@ -167,12 +171,17 @@ pub fn build(
     };
 
     let mut findings = Vec::new();
-    let max_share = summary
+    if let Some(m) = summary
         .iter()
-        .max_by(|a, b| a.inertial_share.total_cmp(&b.inertial_share));
-    if let Some(m) = max_share {
+        .max_by(|a, b| a.inertial_share.total_cmp(&b.inertial_share))
+    {
+        let verdict = if m.inertial_share > 0.25 {
+            "at this tempo the inertial part is far from negligible"
+        } else {
+            "at this tempo the torques are mostly gravitational"
+        };
         findings.push(format!(
-            "The inertial part is at most {:.1} % of the peak torque ({}, {}, {} kg): at this tempo the torques are mostly gravitational.",
+            "The peak inertial torque reaches {:.1} % of the peak total torque ({}, {}, {} kg): {verdict}.",
             100.0 * m.inertial_share,
             m.subject,
             m.exercise,
@@ -185,8 +194,10 @@ pub fn build(
                 .iter()
                 .filter(|s| s.subject == subject.params.id && s.exercise == exercise.name)
                 .collect();
-            if let (Some(lo), Some(hi)) = (at.first(), at.last()) {
-                if at.len() > 1 {
+            if let (Some(lo), Some(hi)) = (at.first(), at.last())
+                && at.len() > 1
+            {
+                {
                     findings.push(format!(
                         "{} {}: peak {} torque {:.2} N·m at {} kg and {:.2} N·m at {} kg.",
                         subject.params.id,

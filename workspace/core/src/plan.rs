@@ -451,16 +451,16 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
     let base_config = c.object("source.config", &raw.source.config);
     for (i, t) in raw.source.trials.iter().enumerate() {
         let check = |c: &mut Checker, field: &str, value: &Option<String>, ids: Vec<&str>| {
-            if let Some(v) = value {
-                if !ids.contains(&v.as_str()) {
-                    c.fail(
-                        format!("source.trials[{i}].{field}"),
-                        format!(
-                            "expected one of the {field} ids ({}), found `{v}`",
-                            ids.join(", ")
-                        ),
-                    );
-                }
+            if let Some(v) = value
+                && !ids.contains(&v.as_str())
+            {
+                c.fail(
+                    format!("source.trials[{i}].{field}"),
+                    format!(
+                        "expected one of the {field} ids ({}), found `{v}`",
+                        ids.join(", ")
+                    ),
+                );
             }
         };
         check(
@@ -481,13 +481,13 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
             &t.device,
             devices.iter().map(|s| s.id.as_str()).collect(),
         );
-        if let Some(load) = t.load_kg {
-            if !devices.iter().any(|d| d.loads_kg.contains(&load.get())) {
-                c.fail(
-                    format!("source.trials[{i}].load_kg"),
-                    format!("no device is run at {} kg", load.get()),
-                );
-            }
+        if let Some(load) = t.load_kg
+            && !devices.iter().any(|d| d.loads_kg.contains(&load.get()))
+        {
+            c.fail(
+                format!("source.trials[{i}].load_kg"),
+                format!("no device is run at {} kg", load.get()),
+            );
         }
         if !t.config.is_object() {
             c.fail(

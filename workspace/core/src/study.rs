@@ -5,7 +5,7 @@ use armbench_plugin_api::host::LoadedPlugin;
 use rayon::prelude::*;
 
 use crate::plan::Study;
-use crate::plugins::{NotFound, Registry};
+use crate::plugins::Registry;
 use crate::trial::{self, TrialError, TrialOutcome, TrialPlugins};
 
 /// Everything the plugins named by a study resolve to.
@@ -19,11 +19,11 @@ pub struct StudyPlugins<'r> {
 
 impl<'r> StudyPlugins<'r> {
     /// Looks up every plugin; returns every one that is missing, each with its protocol field.
-    pub fn resolve(study: &Study, registry: &'r Registry) -> Result<Self, Vec<(String, NotFound)>> {
+    pub fn resolve(study: &Study, registry: &'r Registry) -> Result<Self, Vec<(String, String)>> {
         let mut missing = Vec::new();
         let source = registry
             .get(PluginKind::Source, &study.source_plugin)
-            .map_err(|e| ("source.plugin".to_string(), e));
+            .map_err(|e| ("source.plugin".to_string(), e.to_string()));
         let exercises: Vec<_> = study
             .exercises
             .iter()
@@ -31,7 +31,7 @@ impl<'r> StudyPlugins<'r> {
             .map(|(i, e)| {
                 registry
                     .get(PluginKind::Exercise, &e.plugin)
-                    .map_err(|err| (format!("exercises[{i}].plugin"), err))
+                    .map_err(|err| (format!("exercises[{i}].plugin"), err.to_string()))
             })
             .collect();
         let models: Vec<_> = study
@@ -41,7 +41,7 @@ impl<'r> StudyPlugins<'r> {
             .map(|(i, d)| {
                 registry
                     .get(PluginKind::Model, &d.model)
-                    .map_err(|err| (format!("devices[{i}].model"), err))
+                    .map_err(|err| (format!("devices[{i}].model"), err.to_string()))
             })
             .collect();
         let source = source.map_err(|e| missing.push(e)).ok();

@@ -203,8 +203,10 @@ pub fn run(
             format!("the capture has {frames} frames; a trial needs at least 10"),
         ));
     }
-    if let Some(r) = captured.meta.get("rate_hz").and_then(|v| v.as_f64()) {
-        if (r - rate).abs() > 1e-9 * rate {
+    if let Some(r) = captured.meta.get("rate_hz").and_then(|v| v.as_f64())
+        && (r - rate).abs() > 1e-9 * rate
+    {
+        {
             return Err(data(
                 trial,
                 format!("the capture is at {r} Hz but the protocol says {rate} Hz"),
@@ -411,8 +413,10 @@ pub fn run(
                 .driven_truth
                 .push(truth_torque.as_ref().map_or(f64::NAN, |t| t[i]));
             samples.used.push(r.used);
-            if r.used {
-                if let Some(t) = &truth_torque {
+            if r.used
+                && let Some(t) = &truth_torque
+            {
+                {
                     err2 += (tau[driven][i] - t[i]).powi(2);
                     err_n += 1;
                     truth_peak = truth_peak.max(t[i].abs());
