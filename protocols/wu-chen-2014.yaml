@@ -74,6 +74,9 @@ validity:
 processing:
   filter:
     order: 4
+    # Measured on this study's simulated capture (0.5 mm noise): RMS error of the recovered torque, % of peak,
+    # 1.0-1.5 at 4 Hz, 1.6-1.9 at 5 Hz, 2.3-2.6 at 6 Hz. Winter's residual analysis (`auto`) picks 3.5-3.7 Hz
+    # here (5.8 Hz on the trial with a too-fast rep), for 1.0-2.1 %.
     cutoff_hz: 4
   normalise_points: 101
   gravity: 9.81

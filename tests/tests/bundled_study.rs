@@ -265,3 +265,35 @@ fn without_noise_or_variability_the_peak_torques_are_the_papers() {
         );
     }
 }
+
+#[test]
+fn winters_residual_analysis_picks_a_cutoff_per_trial_and_recovers_the_torque() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let protocol = variant(
+        dir.path(),
+        "auto.yaml",
+        &[("cutoff_hz: 4", "cutoff_hz: auto")],
+    );
+    let out = dir.path().join("out");
+    run_into(&protocol, &out);
+    let summary = read(&out, "summary");
+    let (cutoffs, errors) = (
+        f64s(&summary, "cutoff_hz"),
+        f64s(&summary, "recovery_rms_pct"),
+    );
+    // Slow 1 s reps sit below 2 Hz; 0.5 mm noise is white up to 50 Hz: the knee lies between.
+    assert!(
+        cutoffs.iter().all(|f| (2.5..8.0).contains(f)),
+        "{cutoffs:?}"
+    );
+    assert!(
+        cutoffs.iter().any(|f| (f - cutoffs[0]).abs() > 1e-6),
+        "one cutoff per trial: {cutoffs:?}"
+    );
+    assert!(errors.iter().all(|e| *e < 3.0), "{errors:?}");
+    let data = std::fs::read_to_string(out.join("data.json")).expect("data");
+    assert!(
+        data.contains("Winter's residual analysis"),
+        "the report must say how the cutoff was chosen"
+    );
+}

@@ -206,3 +206,19 @@ pub fn plugins(plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
     }
     Ok(())
 }
+
+pub fn new_plugin(name: &str, kind: &str, dir: &Path) -> Result<(), ExitCode> {
+    match crate::scaffold::new_plugin(name, kind, dir) {
+        Ok(path) => {
+            println!(
+                "wrote {}: add it to the workspace members (or build it on its own), then cargo build --release",
+                path.display()
+            );
+            Ok(())
+        }
+        Err(message) => {
+            diagnostics::plain(message);
+            Err(ExitCode::from(BAD_INPUT))
+        }
+    }
+}

@@ -4,6 +4,7 @@ mod commands;
 mod date;
 mod diagnostics;
 mod report_data;
+mod scaffold;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -49,6 +50,23 @@ enum Command {
         #[arg(long = "plugin-dir")]
         plugin_dirs: Vec<PathBuf>,
     },
+    /// Plugin authoring.
+    #[command(subcommand)]
+    Plugin(PluginCommand),
+}
+
+#[derive(Subcommand)]
+enum PluginCommand {
+    /// Write a new plugin crate that builds: `armbench plugin new my-device --kind model`.
+    New {
+        name: String,
+        /// `source`, `exercise` or `model`.
+        #[arg(long)]
+        kind: String,
+        /// Folder to create it in.
+        #[arg(long, default_value = "plugins")]
+        dir: PathBuf,
+    },
 }
 
 fn main() -> ExitCode {
@@ -70,6 +88,9 @@ fn main() -> ExitCode {
         } => commands::check(&protocol, &plugin_dirs),
         Command::Schema => commands::schema(),
         Command::Plugins { plugin_dirs } => commands::plugins(&plugin_dirs),
+        Command::Plugin(PluginCommand::New { name, kind, dir }) => {
+            commands::new_plugin(&name, &kind, &dir)
+        }
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
