@@ -99,13 +99,14 @@ pub fn run(
     study
         .trials
         .par_iter()
-        .map(|t| {
+        .enumerate()
+        .map(|(index, t)| {
             let p = TrialPlugins {
                 source: plugins.source,
                 exercise: plugins.exercises[t.exercise],
                 model: plugins.models[t.device],
             };
-            let outcome = trial::run(study, t, &p);
+            let outcome = trial::run(study, index, &p);
             on_done(&t.id);
             outcome
         })

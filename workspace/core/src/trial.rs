@@ -160,11 +160,13 @@ fn max_abs_signed(values: impl Iterator<Item = f64>) -> f64 {
     )
 }
 
+/// Runs `study.trials[index]`.
 pub fn run(
     study: &Study,
-    trial: &Trial,
+    index: usize,
     plugins: &TrialPlugins,
 ) -> Result<TrialOutcome, TrialError> {
+    let trial = &study.trials[index];
     let subject = &study.trial_subject(trial).params;
     let exercise = study.trial_exercise(trial);
     let device = study.trial_device(trial);
@@ -473,11 +475,7 @@ pub fn run(
         ));
     }
     Ok(TrialOutcome {
-        trial: study
-            .trials
-            .iter()
-            .position(|t| t.id == trial.id)
-            .unwrap_or_default(),
+        trial: index,
         frames,
         cutoff_hz,
         gaps: gap_report,
