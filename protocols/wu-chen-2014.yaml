@@ -21,14 +21,30 @@ subjects:
     sex: male
     body_mass_kg: 77
     segments:
-      upper_arm: { length_m: 0.280, mass_kg: 2.09, com_ratio: 0.5772, gyration_ratio: 0.285 }
-      forearm: { length_m: 0.352, mass_kg: 1.25, com_ratio: 0.4574, gyration_ratio: 0.276 }
+      upper_arm:
+        length_m: 0.280
+        mass_kg: 2.09
+        com_ratio: 0.5772
+        gyration_ratio: 0.285
+      forearm:
+        length_m: 0.352
+        mass_kg: 1.25
+        com_ratio: 0.4574
+        gyration_ratio: 0.276
   - id: female
     sex: female
     body_mass_kg: 60
     segments:
-      upper_arm: { length_m: 0.263, mass_kg: 1.53, com_ratio: 0.5754, gyration_ratio: 0.278 }
-      forearm: { length_m: 0.335, mass_kg: 0.63, com_ratio: 0.4559, gyration_ratio: 0.261 }
+      upper_arm:
+        length_m: 0.263
+        mass_kg: 1.53
+        com_ratio: 0.5754
+        gyration_ratio: 0.278
+      forearm:
+        length_m: 0.335
+        mass_kg: 0.63
+        com_ratio: 0.4559
+        gyration_ratio: 0.261
 
 exercises:
   - id: lateral-raise

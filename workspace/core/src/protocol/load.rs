@@ -27,18 +27,81 @@ pub fn load_str(path: &Path, text: &str) -> Result<RawProtocol, ProtocolError> {
         let location = e.location();
         let message = tidy(&e.to_string());
         let (field, message) = split_path(&message);
+        let (field, place) = match location {
+            Some(l) => {
+                let (field, place) =
+                    refine(text, &field, &message, (l.line(), l.column(), l.index()));
+                (field, Some(place))
+            }
+            None => (field, None),
+        };
         ProtocolError {
             file: path.to_path_buf(),
             text: text.to_string(),
             problems: vec![Problem {
                 path: field,
                 message,
-                line: location.as_ref().map(|l| l.line()),
-                column: location.as_ref().map(|l| l.column()),
-                offset: location.as_ref().map(|l| l.index()),
+                line: place.map(|p| p.0),
+                column: place.map(|p| p.1),
+                offset: place.map(|p| p.2),
             }],
         }
     })
+}
+
+/// For a bad value, serde_yaml points at the start of the mapping that holds it and leaves the field out of the
+/// path. When the message names the value it found, look for `key: value` in that mapping (the next lines, at most
+/// 60) and point at the value itself, with the key added to the path.
+fn refine(
+    text: &str,
+    path: &str,
+    message: &str,
+    place: (usize, usize, usize),
+) -> (String, (usize, usize, usize)) {
+    let unchanged = (path.to_string(), place);
+    let Some(found) = message
+        .rsplit_once("found ")
+        .map(|(_, v)| v.trim_matches('`'))
+    else {
+        return unchanged;
+    };
+    if found.is_empty() {
+        return unchanged;
+    }
+    let (mut line, mut line_start) = (place.0, place.2.min(text.len()));
+    let mut from = line_start;
+    for _ in 0..60 {
+        let line_end = text[line_start..]
+            .find('\n')
+            .map_or(text.len(), |i| line_start + i);
+        let segment = &text[from..line_end];
+        let needle = format!(": {found}");
+        if let Some(i) = segment.find(&needle) {
+            let after = segment[i + needle.len()..].chars().next();
+            if matches!(after, None | Some(' ' | ',' | '}' | '\r' | '#')) {
+                let key_end = from + i;
+                let key_start = text[..key_end]
+                    .rfind(|c: char| !(c.is_alphanumeric() || c == '_'))
+                    .map_or(0, |k| k + 1);
+                let key = &text[key_start..key_end];
+                let value_at = key_end + 2;
+                let column = value_at - text[..value_at].rfind('\n').map_or(0, |k| k + 1) + 1;
+                let path = if path.is_empty() || path.ends_with(key) {
+                    path.to_string()
+                } else {
+                    format!("{path}.{key}")
+                };
+                return (path, (line, column, value_at));
+            }
+        }
+        if line_end >= text.len() {
+            break;
+        }
+        line += 1;
+        line_start = line_end + 1;
+        from = line_start;
+    }
+    unchanged
 }
 
 /// serde_yaml appends " at line L column C"; the diagnostic shows the place itself.
@@ -61,4 +124,47 @@ fn split_path(message: &str) -> (String, String) {
         }
     }
     (String::new(), message.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bad_value_in_a_flow_mapping_is_pointed_at_itself() {
+        let text = "armbench: 1\nstudy: { id: x, title: y }\nsubjects:\n  - { id: a, sex: male, body_mass_kg: -5 }\n";
+        let err = load_str(Path::new("p.yaml"), text).expect_err("must fail");
+        let p = &err.problems[0];
+        let line4 = text.lines().nth(3).expect("line 4");
+        assert_eq!(
+            (p.line, p.column),
+            (Some(4), Some(line4.find("-5").expect("value") + 1)),
+            "{p:?}"
+        );
+        assert_eq!(
+            &text[p.offset.expect("offset")..p.offset.expect("offset") + 2],
+            "-5"
+        );
+        assert_eq!(p.path, "subjects[0].body_mass_kg");
+        assert!(
+            p.message.contains("expected a positive number, found -5"),
+            "{}",
+            p.message
+        );
+    }
+
+    #[test]
+    fn a_bad_value_in_a_block_mapping_gets_its_own_line_and_field() {
+        let text = "armbench: 1\nsubjects:\n  - id: a\n    segments:\n      forearm:\n        length_m: 0.3\n        mass_kg: -1.25\n";
+        let err = load_str(Path::new("p.yaml"), text).expect_err("must fail");
+        let p = &err.problems[0];
+        assert_eq!((p.line, p.column), (Some(7), Some(18)), "{p:?}");
+        assert_eq!(p.path, "subjects[0].segments.forearm.mass_kg");
+        assert!(
+            p.message
+                .contains("expected a positive number, found -1.25"),
+            "{}",
+            p.message
+        );
+    }
 }
