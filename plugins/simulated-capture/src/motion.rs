@@ -93,14 +93,7 @@ pub struct Kinematics {
 
 impl Kinematics {
     pub fn truth_columns(&self) -> Vec<(String, Vec<f64>)> {
-        let names = [
-            "theta_u",
-            "dtheta_u",
-            "ddtheta_u",
-            "theta_f",
-            "dtheta_f",
-            "ddtheta_f",
-        ];
+        let names = armbench_plugin_api::requests::kinematic_columns::ALL;
         let values = self.theta_u.iter().chain(&self.theta_f).cloned();
         names
             .iter()
