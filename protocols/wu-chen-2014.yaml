@@ -1,15 +1,16 @@
 # yaml-language-server: $schema=schema.json
-# The free-weight conditions of Wu & Chen's spring-loaded upper-limb exoskeleton study, as published.
-# The exoskeleton device arrives with its model plugin; this protocol holds the dumbbell conditions.
+# Wu & Chen's spring-loaded upper-limb exoskeleton study, as published: every exercise with a dumbbell and with
+# the exoskeleton, at 1 and 3 kg.
 armbench: 1
 
 study:
   id: wu-chen-2014
-  title: "Free-weight joint torques of the upper limb: lateral raise, front raise and curl"
+  title: "Upper-limb joint torques with free weights and a spring-loaded exoskeleton"
   description: >-
-    Two subjects perform three exercises with a dumbbell of 1 and 3 kg: five repetitions of a 1 s lift and a
-    1 s lower each, of which the first three valid ones are analysed. Joint torques come from Lagrangian inverse
-    dynamics of a planar two-link arm (the paper's corrected equations).
+    Two subjects perform three exercises with a dumbbell of 1 and 3 kg and with the spring-loaded exoskeleton
+    set to the same resistances: five repetitions of a 1 s lift and a 1 s lower each, of which the first three
+    valid ones are analysed. Joint torques come from Lagrangian inverse dynamics of a planar two-link arm with
+    the exoskeleton's links and zero-free-length springs (the paper's equations, corrected).
   reference: >-
     Wu, T.-M. and Chen, D.-Z. Biomechanical study of upper-limb exercises with a spring-loaded exoskeleton
     compared with free weights (Figs. 6-7, Tables 1-3).
@@ -73,6 +74,22 @@ devices:
   - id: dumbbell
     name: Dumbbell
     model: free-weight
+  - id: exoskeleton
+    name: Spring-loaded exoskeleton
+    model: exoskeleton
+    # Links, springs and slide-screw limits of the paper's prototype (Table 1, Sec. 2.5), with the lengths the
+    # paper leaves open documented where they are set.
+    file: devices/wu-chen-prototype.yaml
+    config:
+      # Table 1's female inertias imply a 309 mm forearm link rather than the 335 mm forearm (erratum 13).
+      forearm_link_mm: { female: 309 }
+      # Table 3: slide-screw positions from the zero position, mm, as the paper used them for each subject and
+      # resistance. `armbench design` shows what the corrected model would choose instead.
+      settings:
+        - { subject: male, load_kg: 1, l_CA1_mm: 5, l_SA2_mm: 9, l_SA3_mm: 15 }
+        - { subject: male, load_kg: 3, l_CA1_mm: 74, l_SA2_mm: 49, l_SA3_mm: 82 }
+        - { subject: female, load_kg: 1, l_CA1_mm: 4, l_SA2_mm: 10, l_SA3_mm: 14 }
+        - { subject: female, load_kg: 3, l_CA1_mm: 67, l_SA2_mm: 50, l_SA3_mm: 73 }
 
 loads_kg: [1, 3]
 
@@ -111,14 +128,16 @@ source:
     # acceleration that any low-pass smooths: measured, the peak torque then comes out 10 % low at 4 Hz.
     hold_s: 0.2
   trials:
-    # Two reps made to fail, so the selection visibly falls back to the 4th rep.
+    # Two dumbbell reps made to fail, so the selection visibly falls back to the 4th rep.
     - subject: male
       exercise: lateral-raise
+      device: dumbbell
       load_kg: 3
       config:
         failing_reps: [{ rep: 2, kind: short_range }]
     - subject: female
       exercise: curl
+      device: dumbbell
       load_kg: 1
       config:
         failing_reps: [{ rep: 1, kind: too_fast }]

@@ -13,6 +13,16 @@
   }
   s.replace("-", "−")
 }
+// Thousands separated, for kg·mm² as the paper prints them.
+#let thousands(x) = if x == none { "–" } else {
+  let s = str(calc.round(calc.abs(x)))
+  let out = ""
+  for (i, c) in s.clusters().enumerate() {
+    if i > 0 and calc.rem(s.len() - i, 3) == 0 { out = out + "," }
+    out = out + c
+  }
+  if x < 0 { "−" + out } else { out }
+}
 #let msd(v, digits: 2) = if v.sd == none { num(v.mean, digits: digits) } else [#num(v.mean, digits: digits) ± #num(v.sd, digits: digits)]
 
 #set document(title: data.title, author: data.authors)
@@ -83,21 +93,29 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 *Model.* Lagrangian inverse dynamics of a planar two-link arm in absolute angles $theta_u$, $theta_f$ from the downward vertical, with the load as a point mass $F_h$ at the hand. The generalized forces are
 $ Q_u = & [I_u + (m_u zeta^2 + m_f + F_h) r_u^2] dot.double(theta)_u \ & + (m_f xi + F_h) r_u r_f [dot.double(theta)_f cos(theta_f - theta_u) - dot(theta)_f^2 sin(theta_f - theta_u)] \ & + (m_u zeta + m_f + F_h) g r_u sin theta_u $
 $ Q_f = & [I_f + (m_f xi^2 + F_h) r_f^2] dot.double(theta)_f \ & + (m_f xi + F_h) r_u r_f [dot.double(theta)_u cos(theta_f - theta_u) + dot(theta)_u^2 sin(theta_f - theta_u)] \ & + (m_f xi + F_h) g r_f sin theta_f $
-and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ at the elbow. They are computed by a general model of bodies and zero-free-length springs and split into an inertial part (the $dot.double(theta)$ and velocity terms), a gravity part and a spring part (zero for free weights).
+and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ at the elbow. They are computed by a general model of rigid bodies and zero-free-length springs: each body adds $m J^T J$ and its centroidal inertia to the mass matrix, each spring between points $a$ and $b$ adds $V = 1/2 K |p_b - p_a|^2$ and the torque $K (J_b - J_a)^T (p_b - p_a)$. Every torque is split into an inertial part (the $dot.double(theta)$ and velocity terms), a gravity part and a spring part.
 
-*Corrections to the paper.* The paper's Eqs 3-4 are right, but its text calls $Q_u$ "the moment at the upper arm": read as the shoulder torque it is 36 % low (9.49 vs 14.92 N·m for the male 1 kg lateral raise at 90°); the shoulder torque is $Q_u + Q_f$. Its Eqs 5-12 print the gravity terms with the wrong sign (Eqs 7, 9), count the parallel-axis part of the inertias twice, and contain further errors in the exoskeleton terms; this report uses the corrected model throughout. The female forearm mass of Table 2 (0.63 kg) is used as printed, although de Leva's 1.38 % of 60 kg is 0.83 kg.
+*Exoskeleton.* Its links 2-4 are bodies on the same chain (link 2 turns with the arm in abd-add only; links 3 and 4 are uniform rods on the upper arm and forearm), and each exercise engages one zero-free-length spring whose attachment is moved along a slide screw. For the straight-arm raises and the curl the model reduces to
+$ M_"abd" = & [I_u + I_f + I_(G 2) + I_(G 3) + I_(G 4) + m_u zeta^2 r_u^2 + m_f (r_u + xi r_f)^2 + m_2 l_(G 2)^2 + 1/4 m_3 l_3^2 + m_4 (l_3 + 1/2 l_4)^2] dot.double(theta) \ & + g sin theta [m_u zeta r_u + m_f (r_u + xi r_f) + m_2 l_(G 2) + 1/2 m_3 l_3 + m_4 (l_3 + 1/2 l_4)] + K_1 l_(P B 1) (l_(C A 1) sin theta + l_(C P) cos theta) $
+$ M_"flx" = [dots.c "the same without link 2"] + K_2 l_(S A 2) (r_u + l_(E B 2)) sin theta $
+$ M_"curl" = [I_f + I_(G 4) + m_f xi^2 r_f^2 + 1/4 m_4 l_4^2] dot.double(theta)_f + g sin theta_f (m_f xi r_f + 1/2 m_4 l_4) + K_3 l_(E B 3) l_(S A 3) sin theta_e $
+with $theta_e = theta_f - theta_u$ the elbow angle.
+#for d in data.design.devices [- #d.device, #lower(d.exercise): #if d.formulation != none [#d.formulation formulation]#if d.geometry != none [; #d.geometry].
+]
+
+*Corrections to the paper.* The paper's Eqs 3-4 are right, but its text calls $Q_u$ "the moment at the upper arm": read as the shoulder torque it is 36 % low (9.49 vs 14.92 N·m for the male 1 kg lateral raise at 90°); the shoulder torque is $Q_u + Q_f$. Its Eqs 5-12 print the gravity terms with the wrong sign (Eqs 7, 9), count the parallel-axis part of the inertias twice, write $m_2 l_(G 2)^2$ where the gravity term needs $m_2 l_(G 2)$, give the K1 spring's potential in place of its torque, and place K3 so that it alone would resist like an 8.4 kg dumbbell at the zero setting; this report uses the corrected model throughout. The female forearm mass of Table 2 (0.63 kg) is used as printed, although de Leva's 1.38 % of 60 kg is 0.83 kg.
 
 = Results
-#for f in data.figures {
+#for f in data.figures.filter(f => f.section == "results") {
   figure(image(f.file, width: 100%), caption: f.caption)
 }
 
 #figure(
   table(
-    columns: 10,
-    align: (left, left, right, left, right, right, right, right, right, right),
-    table.header[Subject][Exercise][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
-    ..data.summary.map(r => (r.subject, r.exercise, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
+    columns: 11,
+    align: (left, left, left, right, left, right, right, right, right, right, right),
+    table.header[Subject][Exercise][Device][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
+    ..data.summary.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
   ),
   caption: [Per-condition statistics over the used reps (mean ± SD). Torques are those of the driven joint. The inertial share is the peak inertial torque over the peak total torque.],
 )
@@ -105,7 +123,67 @@ and the joint torques are $tau_S = Q_u + Q_f$ at the shoulder and $tau_E = Q_f$ 
 #for f in data.findings [- #f
 ]
 
+
+== #data.comparison.reference vs the other devices
+#figure(
+  table(
+    columns: 11,
+    align: (left, left, left, right, right, right, right, right, right, right, right),
+    table.header[Subject][Exercise][Device][Load (kg)][#data.comparison.reference peak (N·m)][Device peak (N·m)][Difference (N·m)][Difference][RMS of curve difference (N·m)][Pearson $r$][CMC],
+    ..data.comparison.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), num(r.reference_peak_nm), num(r.peak_nm), num(r.peak_difference_nm), [#num(r.peak_difference_pct, digits: 1) %], num(r.rms_difference_nm), num(r.pearson_r, digits: 3), if r.cmc == none [–] else { num(r.cmc, digits: 3) })).flatten(),
+  ),
+  caption: [Each device against the #lower(data.comparison.reference) at the same nominal load. Peaks are the mean over the used reps of each rep's peak driven-joint torque; the RMS difference, Pearson's $r$ and the coefficient of multiple correlation (CMC, Kadaba et al. 1989) compare the mean curves over the normalised repetition. $r$ sees the shape only; the CMC also penalises offset and scale, and is undefined (–) when the curves differ more between them than they vary over the rep.],
+)
+
+#for f in data.comparison.findings [- #f
+]
+
 *Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
+
+= Design analysis
+The paper's aim is a device that replaces free weights with less inertial load. This section asks the model plugins, for static postures across each exercise's range, how much inertia each device adds about the driven joint and which settings make it emulate each load. Nothing here is typed in: the numbers come from the same models as the torques above.
+
+#for f in data.figures.filter(f => f.section == "design") {
+  figure(image(f.file, width: 100%), caption: f.caption)
+}
+
+#figure(
+  table(
+    columns: 3 + data.design.inertia.at(0, default: (devices: ())).devices.len() + data.design.inertia_loads_kg.len(),
+    align: (left, left, left) + (right,) * (data.design.inertia.at(0, default: (devices: ())).devices.len() + data.design.inertia_loads_kg.len()),
+    table.header([Subject], [Exercise], [Joint], ..data.design.inertia.at(0, default: (devices: ())).devices.map(d => [#d.at(0)]), ..data.design.inertia_loads_kg.map(m => [#data.design.reference #num(m, digits: 0) kg])),
+    ..data.design.inertia.map(r => (r.subject, r.exercise, r.joint, ..r.devices.map(d => thousands(d.at(1))), ..r.reference_kg_mm2.map(v => thousands(v)))).flatten(),
+  ),
+  caption: [Mass moment of inertia about the driven joint that each device adds to the bare arm, kg·mm² (the paper's Table 1 and Fig. 7). For the #lower(data.design.reference) it is $I_F + F_h d^2$, with $d = r_u + r_f$ about the shoulder and $d = r_f$ about the elbow.],
+)
+
+#for f in data.design.inertia_findings [- #f
+]
+
+#figure(
+  table(
+    columns: 8,
+    align: (left, left, left, left, right, right, right, left),
+    table.header[Subject][Exercise][Joint][Device][Load (kg)][Device (kg·mm²)][#data.design.reference (kg·mm²)][Constraint],
+    ..data.design.constraints.map(c => (c.subject, c.exercise, c.joint, c.device, num(c.load_kg, digits: 0), thousands(c.device_kg_mm2), thousands(c.reference_kg_mm2), if c.passes [met] else [*not met*: break-even at #num(c.break_even_kg) kg])).flatten(),
+  ),
+  caption: [The inertia constraint of the paper's Sec. 3, corrected to centroidal inertias plus their parallel-axis terms (the printed form counts the parallel-axis part twice): a device set to a load should add less inertia than a #lower(data.design.reference) of that mass.],
+)
+
+#figure(
+  table(
+    columns: 10,
+    align: (left, left, right, left, right, right, right, right, right, left),
+    table.header[Subject][Exercise][Load (kg)][Setting][Protocol (mm)][Model fit (mm)][Fit − protocol (mm)][Static RMS at protocol (N·m)][Static RMS at fit (N·m)][Feasible],
+    ..data.design.settings.map(s => (s.subject, s.exercise, num(s.load_kg, digits: 0), raw(s.setting), if s.source == "protocol" { num(s.used, digits: 1) } else [#num(s.used, digits: 1) (fit)], if s.fitted == none [–] else { num(s.fitted, digits: 1) }, if s.difference == none [–] else { num(s.difference, digits: 1) }, num(s.used_rms_nm), if s.fitted_rms_nm == none [–] else { num(s.fitted_rms_nm) }, if s.feasible [yes] else [*no*: outside #num(s.limits.at(0), digits: 0)–#num(s.limits.at(1), digits: 0) #s.unit])).flatten(),
+  ),
+  caption: [Device settings. _Protocol_: the settings the study used (for the bundled study, the paper's Table 3). _Model fit_: the setting whose static driven-joint torque best matches, in least squares over the exercise's range, that of a #lower(data.design.reference) of the load at the hand, with the device's own weight counted. The RMS columns give the static torque error over the range at each. A fit outside the hardware's range is reported, never clamped.],
+)
+
+#for f in data.design.setting_findings [- #f
+]
+
+Where the protocol's settings come from a publication, as the bundled study's come from the paper's Table 3, the lines above test them against the model. The paper's Table 3 cannot be derived from its own data: a column whose slope matches the model's still needs an offset that the paper does not explain, and a column whose slope differs acts as if its spring had another stiffness than the one the paper gives. The model's settings are therefore shown beside the protocol's, not fitted to reproduce them.
 
 = Repetition selection
 #figure(

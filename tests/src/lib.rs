@@ -53,6 +53,15 @@ pub fn variant(dir: &Path, name: &str, edits: &[(&str, &str)]) -> PathBuf {
     }
     let path = dir.join(name);
     std::fs::write(&path, text).expect("write variant");
+    // Device files are named relative to the protocol: bring them along.
+    let devices = root().join("protocols").join("devices");
+    if let Ok(entries) = std::fs::read_dir(&devices) {
+        std::fs::create_dir_all(dir.join("devices")).expect("devices folder");
+        for entry in entries.flatten() {
+            std::fs::copy(entry.path(), dir.join("devices").join(entry.file_name()))
+                .expect("copy device file");
+        }
+    }
     path
 }
 

@@ -21,8 +21,8 @@ const CASES: &[Case] = &[
     },
     Case {
         name: "unknown-field",
-        from: "  title: \"Free",
-        to: "  colour: red\n  title: \"Free",
+        from: "  title: \"Upper",
+        to: "  colour: red\n  title: \"Upper",
         line_text: "  colour: red",
         expected: "unknown field `colour`",
     },

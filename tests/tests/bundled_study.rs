@@ -91,28 +91,34 @@ fn run_writes_the_report_its_source_figures_and_tables() {
     for f in ["report.typ", "data.json", ".armbench-output"] {
         assert!(out.join(f).exists(), "{f}");
     }
-    for ex in ["lateral-raise", "front-raise", "curl"] {
+    for name in [
+        "fig6-torque-lateral-raise",
+        "fig6-torque-front-raise",
+        "fig6-torque-curl",
+        "fig7-inertia",
+    ] {
         for ext in ["svg", "pdf"] {
             assert!(
-                out.join(format!("figures/torque-{ex}-dumbbell.{ext}"))
-                    .exists(),
-                "{ex}.{ext}"
+                out.join(format!("figures/{name}.{ext}")).exists(),
+                "{name}.{ext}"
             );
         }
     }
-    for t in ["samples", "reps", "summary", "curves"] {
+    for t in ["samples", "reps", "summary", "curves", "comparison"] {
         for ext in ["parquet", "csv"] {
             assert!(out.join(format!("tables/{t}.{ext}")).exists(), "{t}.{ext}");
         }
     }
-    // 2 subjects × 3 exercises × 2 loads, one summary row each.
-    assert_eq!(read(out, "summary").height(), 12);
+    // 2 subjects × 3 exercises × 2 devices × 2 loads, one summary row each; half of them compared.
+    assert_eq!(read(out, "summary").height(), 24);
+    assert_eq!(read(out, "comparison").height(), 12);
 }
 
 #[test]
 fn sample_torques_equal_the_corrected_closed_forms_on_their_own_kinematics() {
     let df = read(bundled_run(), "samples");
     let (subjects, loads) = (strs(&df, "subject"), f64s(&df, "load_kg"));
+    let devices = strs(&df, "device");
     let q: Vec<Vec<f64>> = [
         "theta_u",
         "dtheta_u",
@@ -133,7 +139,7 @@ fn sample_torques_equal_the_corrected_closed_forms_on_their_own_kinematics() {
     let mut checked = 0;
     for i in 0..df.height() {
         let state = [q[0][i], q[1][i], q[2][i], q[3][i], q[4][i], q[5][i]];
-        if state.iter().any(|v| !v.is_finite()) {
+        if devices[i] != "dumbbell" || state.iter().any(|v| !v.is_finite()) {
             continue;
         }
         let (qu, qf, gu, gf) = closed_form(table2(&subjects[i]), loads[i], state);
@@ -161,10 +167,11 @@ fn sample_torques_equal_the_corrected_closed_forms_on_their_own_kinematics() {
 #[test]
 fn selection_falls_back_past_the_reps_made_to_fail() {
     let df = read(bundled_run(), "reps");
-    let (s, e, l) = (
+    let (s, e, l, d) = (
         strs(&df, "subject"),
         strs(&df, "exercise"),
         f64s(&df, "load_kg"),
+        strs(&df, "device"),
     );
     let used = df
         .column("used")
@@ -185,7 +192,7 @@ fn selection_falls_back_past_the_reps_made_to_fail() {
         .collect();
     let pick = |subject: &str, exercise: &str, load: f64| -> (Vec<u32>, Vec<String>) {
         let rows: Vec<usize> = (0..df.height())
-            .filter(|&i| s[i] == subject && e[i] == exercise && l[i] == load)
+            .filter(|&i| s[i] == subject && e[i] == exercise && l[i] == load && d[i] == "dumbbell")
             .collect();
         (
             rows.iter().filter(|&&i| used[i]).map(|&i| rep[i]).collect(),
@@ -206,11 +213,37 @@ fn selection_falls_back_past_the_reps_made_to_fail() {
 }
 
 #[test]
+fn failing_reps_given_for_the_dumbbell_leave_the_exoskeleton_trials_alone() {
+    let df = read(bundled_run(), "reps");
+    let (s, e, l, d) = (
+        strs(&df, "subject"),
+        strs(&df, "exercise"),
+        f64s(&df, "load_kg"),
+        strs(&df, "device"),
+    );
+    let valid: Vec<bool> = df
+        .column("valid")
+        .expect("valid")
+        .bool()
+        .expect("bool")
+        .iter()
+        .map(|v| v == Some(true))
+        .collect();
+    let exo: Vec<usize> = (0..df.height())
+        .filter(|&i| {
+            d[i] == "exoskeleton" && s[i] == "male" && e[i] == "lateral-raise" && l[i] == 3.0
+        })
+        .collect();
+    assert_eq!(exo.len(), 5);
+    assert!(exo.iter().all(|&i| valid[i]));
+}
+
+#[test]
 fn default_noise_costs_under_3_percent_of_peak_and_the_report_says_so() {
     let out = bundled_run();
     let summary = read(out, "summary");
     let errors = f64s(&summary, "recovery_rms_pct");
-    assert_eq!(errors.len(), 12);
+    assert_eq!(errors.len(), 24);
     assert!(
         errors.iter().all(|e| e.is_finite() && *e > 0.0 && *e < 3.0),
         "{errors:?}"
@@ -249,6 +282,7 @@ fn without_noise_or_variability_the_peak_torques_are_the_papers() {
         f64s(&summary, "load_kg"),
         f64s(&summary, "peak_torque_nm_mean"),
     );
+    let device = strs(&summary, "device");
     for (subject, load, expected) in [
         ("male", 1.0, 14.92),
         ("male", 3.0, 27.32),
@@ -256,7 +290,12 @@ fn without_noise_or_variability_the_peak_torques_are_the_papers() {
         ("female", 3.0, 22.44),
     ] {
         let i = (0..summary.height())
-            .find(|&i| s[i] == subject && e[i] == "lateral-raise" && l[i] == load)
+            .find(|&i| {
+                s[i] == subject
+                    && e[i] == "lateral-raise"
+                    && l[i] == load
+                    && device[i] == "dumbbell"
+            })
             .expect("row");
         assert!(
             (peak[i] - expected).abs() < 0.005 * expected,

@@ -1,21 +1,42 @@
-//! Free-weight model plugin: a dumbbell held at the hand, on the corrected two-link arm of `docs/model.md`.
+//! Free-weight model plugin: a dumbbell held at the hand, on the corrected two-link arm of `docs/model.md`, or
+//! with `formulation: printed` on the paper's Eqs 7, 9 and 11 as printed.
 
-use armbench_dynamics::{HandLoad, JointTorques, Segment, two_link_arm};
+mod printed;
+#[cfg(test)]
+mod tests;
+
+use armbench_dynamics::{HandLoad, Segment, two_link_arm};
 use armbench_plugin_api::requests::{SegmentParams, kinematic_columns, torque_columns as col};
 use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
 use nalgebra::Vector2;
 use serde::Deserialize;
 
-#[derive(Debug, Default, Deserialize)]
+use printed::{Arm, Equation};
+
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Config {
     /// The dumbbell's own centroidal inertia, kg·m². The paper treats the load as a point mass (0).
     #[serde(default)]
     dumbbell_inertia_kg_m2: f64,
+    /// `corrected` (docs/model.md) or `printed` (the paper's equations, errata and all).
+    #[serde(default = "corrected")]
+    formulation: String,
+}
+
+fn corrected() -> String {
+    "corrected".into()
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Formulation {
+    Corrected,
+    Printed,
 }
 
 pub struct FreeWeight {
-    config: Config,
+    dumbbell_inertia: f64,
+    formulation: Formulation,
 }
 
 fn segment(p: &SegmentParams) -> Segment {
@@ -24,6 +45,19 @@ fn segment(p: &SegmentParams) -> Segment {
         mass: p.mass_kg,
         com_ratio: p.com_ratio,
         inertia: p.inertia(),
+    }
+}
+
+fn printed_arm(upper: &Segment, fore: &Segment) -> Arm {
+    Arm {
+        upper_length: upper.length,
+        fore_length: fore.length,
+        upper_mass: upper.mass,
+        fore_mass: fore.mass,
+        upper_com_ratio: upper.com_ratio,
+        fore_com_ratio: fore.com_ratio,
+        upper_inertia: upper.inertia,
+        fore_inertia: fore.inertia,
     }
 }
 
@@ -39,7 +73,19 @@ impl Model for FreeWeight {
                 config.dumbbell_inertia_kg_m2
             )));
         }
-        Ok(FreeWeight { config })
+        let formulation = match config.formulation.as_str() {
+            "corrected" => Formulation::Corrected,
+            "printed" => Formulation::Printed,
+            other => {
+                return Err(PluginError(format!(
+                    "formulation: expected `corrected` or `printed`, found `{other}`"
+                )));
+            }
+        };
+        Ok(FreeWeight {
+            dumbbell_inertia: config.dumbbell_inertia_kg_m2,
+            formulation,
+        })
     }
 
     fn torques(
@@ -49,14 +95,12 @@ impl Model for FreeWeight {
     ) -> Result<Table, PluginError> {
         let load = HandLoad {
             mass: request.load_kg,
-            inertia: self.config.dumbbell_inertia_kg_m2,
+            inertia: self.dumbbell_inertia,
         };
-        let chain = two_link_arm(
-            segment(&request.subject.upper_arm),
-            segment(&request.subject.forearm),
-            Some(load),
-            request.gravity,
-        );
+        let upper = segment(&request.subject.upper_arm);
+        let fore = segment(&request.subject.forearm);
+        let chain = two_link_arm(upper, fore, Some(load), request.gravity);
+        let bare = two_link_arm(upper, fore, None, request.gravity);
         let direction = match request.driven_joint.as_str() {
             "shoulder" => Vector2::new(1.0, 1.0),
             "elbow" => Vector2::new(0.0, 1.0),
@@ -66,6 +110,11 @@ impl Model for FreeWeight {
                 )));
             }
         };
+        let printed = match self.formulation {
+            Formulation::Corrected => None,
+            Formulation::Printed => Some(Equation::for_movement(&request.movement)?),
+        };
+        let arm = printed_arm(&upper, &fore);
         let mut inputs = Vec::with_capacity(6);
         for name in kinematic_columns::ALL {
             inputs.push(kinematics.require(name)?);
@@ -78,23 +127,54 @@ impl Model for FreeWeight {
             let q = Vector2::new(inputs[0][i], inputs[3][i]);
             let qd = Vector2::new(inputs[1][i], inputs[4][i]);
             let qdd = Vector2::new(inputs[2][i], inputs[5][i]);
-            let tau = JointTorques::from_parts(&chain.inverse_dynamics(&q, &qd, &qdd));
+            let tau = chain.joint_torques(&q, &qd, &qdd);
+            let (mut shoulder, mut elbow) = (tau.shoulder, tau.elbow);
+            let mut inertia = chain.inertia_along(&q, &direction);
+            let mut device = inertia - bare.inertia_along(&q, &direction);
+            // Only the driven joint has a printed equation; the other joint keeps the corrected model's columns.
+            if let Some(equation) = printed {
+                let (theta, ddtheta) = match equation {
+                    Equation::Raise => (q[0], qdd[0]),
+                    Equation::Curl => (q[1], qdd[1]),
+                };
+                let p = printed::torque(
+                    equation,
+                    &arm,
+                    load.mass,
+                    load.inertia,
+                    request.gravity,
+                    theta,
+                    ddtheta,
+                );
+                let parts = [p.inertial, p.gravity, 0.0];
+                match equation {
+                    Equation::Raise => shoulder = parts,
+                    Equation::Curl => elbow = parts,
+                }
+                inertia = p.inertia;
+                device = p.load_inertia;
+            }
             let row = [
-                tau.shoulder_total(),
-                tau.shoulder[0],
-                tau.shoulder[1],
-                tau.shoulder[2],
-                tau.elbow_total(),
-                tau.elbow[0],
-                tau.elbow[1],
-                tau.elbow[2],
-                chain.inertia_along(&q, &direction),
+                shoulder.iter().sum(),
+                shoulder[0],
+                shoulder[1],
+                shoulder[2],
+                elbow.iter().sum(),
+                elbow[0],
+                elbow[1],
+                elbow[2],
+                inertia,
+                device,
             ];
             for (column, value) in out.iter_mut().zip(row) {
                 column.push(value);
             }
         }
-        let mut table = Table::new();
+        let formulation = match self.formulation {
+            Formulation::Corrected => "corrected",
+            Formulation::Printed => "printed",
+        };
+        let mut table = Table::new().with_meta(serde_json::json!({ "formulation": formulation }));
         for (name, values) in col::ALL.iter().zip(out) {
             table.push(*name, values);
         }
@@ -103,94 +183,3 @@ impl Model for FreeWeight {
 }
 
 armbench_plugin_api::export_plugin!(model: FreeWeight);
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use armbench_plugin_api::SubjectParams;
-
-    fn request(load: f64, joint: &str) -> TorqueRequest {
-        let seg = |l, m, c, k| SegmentParams {
-            length_m: l,
-            mass_kg: m,
-            com_ratio: c,
-            gyration_ratio: k,
-        };
-        TorqueRequest {
-            trial_id: "t".into(),
-            subject: SubjectParams {
-                id: "male".into(),
-                sex: "male".into(),
-                body_mass_kg: 77.0,
-                upper_arm: seg(0.280, 2.09, 0.5772, 0.285),
-                forearm: seg(0.352, 1.25, 0.4574, 0.276),
-            },
-            movement: "lateral_raise".into(),
-            load_kg: load,
-            driven_joint: joint.into(),
-            gravity: 9.81,
-        }
-    }
-
-    fn still_at(theta_u: f64, theta_f: f64) -> Table {
-        let mut t = Table::new();
-        for (name, v) in kinematic_columns::ALL
-            .iter()
-            .zip([theta_u, 0.0, 0.0, theta_f, 0.0, 0.0])
-        {
-            t.push(*name, vec![v]);
-        }
-        t
-    }
-
-    #[test]
-    fn static_arm_at_90_degrees_needs_the_papers_14_92_nm() {
-        let half_pi = std::f64::consts::FRAC_PI_2;
-        let mut plugin = FreeWeight::new(&serde_json::json!({})).expect("config");
-        let out = plugin
-            .torques(&request(1.0, "shoulder"), &still_at(half_pi, half_pi))
-            .expect("torques");
-        let tau = out.get(col::SHOULDER).expect("column")[0];
-        assert!((tau - 14.92).abs() < 0.005, "{tau}");
-        assert_eq!(out.get(col::SHOULDER_INERTIAL).expect("column")[0], 0.0);
-        assert_eq!(out.get(col::SHOULDER_SPRING).expect("column")[0], 0.0);
-    }
-
-    #[test]
-    fn effective_inertia_of_the_dumbbell_alone_is_fh_d_squared() {
-        // Fig. 7 (model.md): 1 kg at d = 632 mm about the shoulder is 399,424 kg·mm²; 3 kg at 352 mm about the elbow 371,712.
-        let mut plugin = FreeWeight::new(&serde_json::json!({})).expect("config");
-        let arm_only = plugin
-            .torques(&request(0.0, "shoulder"), &still_at(0.3, 0.3))
-            .expect("torques");
-        let with_1kg = plugin
-            .torques(&request(1.0, "shoulder"), &still_at(0.3, 0.3))
-            .expect("torques");
-        let dumbbell = with_1kg.get(col::INERTIA).expect("column")[0]
-            - arm_only.get(col::INERTIA).expect("column")[0];
-        assert!(
-            (dumbbell * 1e6 - 399_424.0).abs() < 0.5,
-            "{}",
-            dumbbell * 1e6
-        );
-        let arm_only = plugin
-            .torques(&request(0.0, "elbow"), &still_at(0.0, 0.3))
-            .expect("torques");
-        let with_3kg = plugin
-            .torques(&request(3.0, "elbow"), &still_at(0.0, 0.3))
-            .expect("torques");
-        let dumbbell = with_3kg.get(col::INERTIA).expect("column")[0]
-            - arm_only.get(col::INERTIA).expect("column")[0];
-        assert!(
-            (dumbbell * 1e6 - 371_712.0).abs() < 0.5,
-            "{}",
-            dumbbell * 1e6
-        );
-    }
-
-    #[test]
-    fn unknown_configuration_is_refused() {
-        assert!(FreeWeight::new(&serde_json::json!({"mass": 3})).is_err());
-        assert!(FreeWeight::new(&serde_json::json!({"dumbbell_inertia_kg_m2": -1.0})).is_err());
-    }
-}

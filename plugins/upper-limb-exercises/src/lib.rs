@@ -66,6 +66,9 @@ impl Exercise for UpperLimbExercises {
                 request.movement
             )));
         }
+        if let Some(driving) = &request.nominal_deg {
+            return Ok(self.nominal(driving));
+        }
         let m: Vec<[&[f64]; 3]> = MARKERS
             .iter()
             .map(|name| marker(markers, name))
@@ -92,13 +95,28 @@ impl Exercise for UpperLimbExercises {
             theta_u.push(plane.angle(&shoulder, &elbow));
             theta_f.push(plane.angle(&elbow, &hand));
         }
+        Ok(self.reply(theta_u, theta_f))
+    }
+}
+
+impl UpperLimbExercises {
+    fn reply(&self, theta_u: Vec<f64>, theta_f: Vec<f64>) -> Table {
         let mut out = Table::new().with_meta(serde_json::json!({
             "driving": self.movement.driving(),
             "driven_joint": self.movement.driven_joint(),
         }));
         out.push("theta_u", theta_u);
         out.push("theta_f", theta_f);
-        Ok(out)
+        out
+    }
+
+    /// The ideal posture: the raises keep the arm straight, the curl keeps the upper arm vertical.
+    fn nominal(&self, driving_deg: &[f64]) -> Table {
+        let driving: Vec<f64> = driving_deg.iter().map(|d| d.to_radians()).collect();
+        match self.movement {
+            Movement::LateralRaise | Movement::FrontRaise => self.reply(driving.clone(), driving),
+            Movement::Curl => self.reply(vec![0.0; driving.len()], driving),
+        }
     }
 }
 

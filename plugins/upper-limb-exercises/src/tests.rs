@@ -54,6 +54,7 @@ fn angles(movement: &str, markers: &Table) -> (f64, f64) {
         trial_id: "t".into(),
         movement: movement.into(),
         rate_hz: 100.0,
+        nominal_deg: None,
     };
     let out = plugin.angles(&request, markers).expect("angles");
     (
@@ -88,6 +89,7 @@ fn missing_marker_is_named() {
         trial_id: "t".into(),
         movement: "lateral_raise".into(),
         rate_hz: 100.0,
+        nominal_deg: None,
     };
     let err = plugin.angles(&request, &t).expect_err("must fail");
     assert!(err.0.contains("RMEL"), "{}", err.0);
@@ -103,4 +105,31 @@ fn unknown_movement_is_refused_with_the_choices() {
         "{}",
         err.0
     );
+}
+
+#[test]
+fn nominal_posture_keeps_the_arm_straight_in_raises_and_the_upper_arm_still_in_curls() {
+    for (movement, upper_follows) in [
+        ("lateral_raise", true),
+        ("front_raise", true),
+        ("curl", false),
+    ] {
+        let mut plugin =
+            UpperLimbExercises::new(&serde_json::json!({ "movement": movement })).expect("config");
+        let request = AnglesRequest {
+            trial_id: "design".into(),
+            movement: movement.into(),
+            rate_hz: 100.0,
+            nominal_deg: Some(vec![0.0, 45.0, 90.0]),
+        };
+        let out = plugin.angles(&request, &Table::new()).expect("posture");
+        let (u, f) = (
+            out.get("theta_u").expect("theta_u"),
+            out.get("theta_f").expect("theta_f"),
+        );
+        let quarter = std::f64::consts::FRAC_PI_4;
+        assert!((f[1] - quarter).abs() < 1e-12, "{movement}: {f:?}");
+        let expected_u = if upper_follows { quarter } else { 0.0 };
+        assert!((u[1] - expected_u).abs() < 1e-12, "{movement}: {u:?}");
+    }
 }

@@ -11,6 +11,7 @@ use armbench_core::protocol::RawProtocol;
 use armbench_core::study::{self, StudyPlugins};
 use armbench_core::tables;
 
+use crate::design_output;
 use crate::diagnostics;
 use crate::report_data;
 
@@ -128,7 +129,9 @@ pub fn run(
     tables
         .write(&table_dir)
         .map_err(|e| failed("writing the tables", &e))?;
-    let (data, figures) = report_data::build(&study, &plugins, &outcomes, &tables)
+    let design = armbench_core::design::analyse(&study, &plugins)
+        .map_err(|e| failed("the design analysis", &e))?;
+    let (data, figures) = report_data::build(&study, &plugins, &outcomes, &tables, &design)
         .map_err(|e| failed("preparing the report", &e))?;
     armbench_report::render(staged.dir(), &data, &figures)
         .map_err(|e| failed("rendering the report", &e))?;
@@ -147,6 +150,46 @@ pub fn run(
         (started.elapsed() - computed).as_secs_f64(),
         written.join("report.pdf").display()
     );
+    Ok(())
+}
+
+pub fn design(
+    protocol: &Path,
+    plugin_dirs: &[PathBuf],
+    format: design_output::Format,
+    table: Option<design_output::Which>,
+) -> Result<(), ExitCode> {
+    let (study, text) = load(protocol)?;
+    let registry = registry(&study, plugin_dirs);
+    let plugins = prepare(&study, &text, &registry)?;
+    let design = armbench_core::design::analyse(&study, &plugins).map_err(|e| {
+        diagnostics::plain(format!("design analysis: {e}"));
+        ExitCode::from(FAILED)
+    })?;
+    match format {
+        design_output::Format::Text => print!("{}", design_output::text(&design, table)),
+        design_output::Format::Csv => print!(
+            "{}",
+            design_output::csv(&design, table.unwrap_or(design_output::Which::Settings))
+        ),
+        design_output::Format::Json => match serde_json::to_string_pretty(&design) {
+            Ok(json) => println!("{json}"),
+            Err(e) => {
+                diagnostics::plain(format!("cannot encode the design as JSON: {e}"));
+                return Err(ExitCode::from(FAILED));
+            }
+        },
+    }
+    let infeasible = design_output::infeasible_lines(&design);
+    if !infeasible.is_empty() {
+        diagnostics::plain(format!(
+            "{} of {} settings cannot be reached:\n  {}",
+            infeasible.len(),
+            design.settings.len(),
+            infeasible.join("\n  ")
+        ));
+        return Err(ExitCode::from(FAILED));
+    }
     Ok(())
 }
 

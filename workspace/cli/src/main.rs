@@ -2,8 +2,10 @@
 
 mod commands;
 mod date;
+mod design_output;
 mod diagnostics;
 mod report_data;
+mod report_design;
 mod scaffold;
 
 use std::path::PathBuf;
@@ -42,6 +44,18 @@ enum Command {
         protocol: PathBuf,
         #[arg(long = "plugin-dir")]
         plugin_dirs: Vec<PathBuf>,
+    },
+    /// The design analysis: the inertia each device adds against dumbbells (Fig. 7, the paper's Sec. 3
+    /// constraint) and the device settings that emulate each load. Exits 1 when a setting is infeasible.
+    Design {
+        protocol: PathBuf,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value = "text")]
+        format: design_output::Format,
+        /// Only this table (CSV prints one table: `settings` unless told).
+        #[arg(long, value_enum)]
+        table: Option<design_output::Which>,
     },
     /// Print the JSON Schema of the protocol format.
     Schema,
@@ -86,6 +100,12 @@ fn main() -> ExitCode {
             protocol,
             plugin_dirs,
         } => commands::check(&protocol, &plugin_dirs),
+        Command::Design {
+            protocol,
+            plugin_dirs,
+            format,
+            table,
+        } => commands::design(&protocol, &plugin_dirs, format, table),
         Command::Schema => commands::schema(),
         Command::Plugins { plugin_dirs } => commands::plugins(&plugin_dirs),
         Command::Plugin(PluginCommand::New { name, kind, dir }) => {

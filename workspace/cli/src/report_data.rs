@@ -1,5 +1,6 @@
 //! Gathers what the report shows from the plan, the plugins and the polars tables.
 
+use armbench_core::design::Design;
 use armbench_core::plan::Study;
 use armbench_core::protocol::Cutoff;
 use armbench_core::study::StudyPlugins;
@@ -43,11 +44,107 @@ fn cutoff_words(study: &Study, outcomes: &[TrialOutcome]) -> String {
 
 type Figures = Vec<(String, String)>;
 
+/// Fig. 6: one figure per exercise; the total torque above and its inertial part below, a column per subject,
+/// colour per load and a dashed line for every device but the reference.
+fn torque_figures(
+    study: &Study,
+    outcomes: &[TrialOutcome],
+    tables: &StudyTables,
+) -> Result<(Figures, Vec<FigureEntry>), String> {
+    let mut loads: Vec<f64> = study
+        .devices
+        .iter()
+        .flat_map(|d| d.loads_kg.iter().copied())
+        .collect();
+    loads.sort_by(f64::total_cmp);
+    loads.dedup();
+    let reference = &study.devices[study.reference_device];
+    let mut devices: Vec<&armbench_core::plan::Device> = vec![reference];
+    devices.extend(
+        study
+            .devices
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| *i != study.reference_device)
+            .map(|(_, d)| d),
+    );
+    let mut figures = Vec::new();
+    let mut entries = Vec::new();
+    for (ei, exercise) in study.exercises.iter().enumerate() {
+        let joint = outcomes
+            .iter()
+            .find(|o| study.trials[o.trial].exercise == ei)
+            .map_or("shoulder".to_string(), |o| o.driven_joint.clone());
+        let joint_title = format!("{}{}", joint[..1].to_uppercase(), &joint[1..]);
+        let mut totals = Vec::new();
+        let mut inertials = Vec::new();
+        for subject in &study.subjects {
+            let (mut total, mut inertial) = (Vec::new(), Vec::new());
+            for device in &devices {
+                for &load in &device.loads_kg {
+                    let c = tables
+                        .curve(&subject.params.id, &exercise.id, &device.id, load)
+                        .map_err(|e| e.to_string())?;
+                    if c.percent.is_empty() {
+                        continue;
+                    }
+                    let series = |mean: Vec<f64>, sd: Vec<f64>| CurveSeries {
+                        label: format!("{} {load} kg", device.name),
+                        percent: c.percent.clone(),
+                        mean,
+                        sd,
+                        colour: loads.iter().position(|l| *l == load).unwrap_or(0),
+                        dashed: device.id != reference.id,
+                    };
+                    total.push(series(c.torque_mean.clone(), c.torque_sd.clone()));
+                    inertial.push(series(c.inertial_mean.clone(), c.inertial_sd.clone()));
+                }
+            }
+            let who = if subject.params.id == subject.params.sex {
+                subject.params.id.clone()
+            } else {
+                format!("{} ({})", subject.params.id, subject.params.sex)
+            };
+            totals.push(TorquePanel {
+                title: format!("{who}: total"),
+                y_label: format!("{joint_title} torque (N·m)"),
+                series: total,
+            });
+            inertials.push(TorquePanel {
+                title: format!("{who}: inertial part"),
+                y_label: format!("Inertial {joint} torque (N·m)"),
+                series: inertial,
+            });
+        }
+        let columns = totals.len();
+        totals.extend(inertials);
+        let name = format!("fig6-torque-{}", exercise.id);
+        let svg = torque_figure(&totals, columns).map_err(|e| format!("figure {name}: {e}"))?;
+        entries.push(FigureEntry {
+            section: "results".into(),
+            file: format!("figures/{name}.svg"),
+            caption: format!(
+                "{}: {joint} torque over the repetition (top) and its inertial part (bottom), mean ± SD of the used reps; {} solid, {} dashed; colour per load (the paper's Fig. 6).",
+                exercise.name,
+                reference.name,
+                devices[1..]
+                    .iter()
+                    .map(|d| d.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        });
+        figures.push((name, svg));
+    }
+    Ok((figures, entries))
+}
+
 pub fn build(
     study: &Study,
     plugins: &StudyPlugins,
     outcomes: &[TrialOutcome],
     tables: &StudyTables,
+    design: &Design,
 ) -> Result<(ReportData, Figures), String> {
     let rows = tables.summary_rows().map_err(|e| e.to_string())?;
     let summary: Vec<SummaryEntry> = rows
@@ -78,63 +175,7 @@ pub fn build(
         })
         .collect();
 
-    let mut figures = Vec::new();
-    let mut figure_entries = Vec::new();
-    for exercise in &study.exercises {
-        for device in &study.devices {
-            let mut panels = Vec::new();
-            let mut joint = "shoulder".to_string();
-            for subject in &study.subjects {
-                let mut series = Vec::new();
-                for &load in &device.loads_kg {
-                    let c = tables
-                        .curve(&subject.params.id, &exercise.id, &device.id, load)
-                        .map_err(|e| e.to_string())?;
-                    if c.percent.is_empty() {
-                        continue;
-                    }
-                    series.push(CurveSeries {
-                        label: format!("{load} kg"),
-                        percent: c.percent,
-                        mean: c.torque_mean,
-                        sd: c.torque_sd,
-                        inertial: c.inertial_mean,
-                    });
-                }
-                if let Some(o) = outcomes.iter().find(|o| {
-                    let t = &study.trials[o.trial];
-                    t.exercise
-                        == study
-                            .exercises
-                            .iter()
-                            .position(|e| e.id == exercise.id)
-                            .unwrap_or(usize::MAX)
-                }) {
-                    joint = o.driven_joint.clone();
-                }
-                panels.push(TorquePanel {
-                    title: if subject.params.id == subject.params.sex {
-                        format!("Subject: {}", subject.params.id)
-                    } else {
-                        format!("Subject: {} ({})", subject.params.id, subject.params.sex)
-                    },
-                    y_label: format!("{}{} torque (N·m)", joint[..1].to_uppercase(), &joint[1..]),
-                    series,
-                });
-            }
-            let name = format!("torque-{}-{}", exercise.id, device.id);
-            let svg = torque_figure(&panels).map_err(|e| format!("figure {name}: {e}"))?;
-            figure_entries.push(FigureEntry {
-                file: format!("figures/{name}.svg"),
-                caption: format!(
-                    "{}, {}: {} torque over the repetition, mean ± SD of the used reps at each load; dashed, its inertial part.",
-                    exercise.name, device.name, joint
-                ),
-            });
-            figures.push((name, svg));
-        }
-    }
-
+    let (figures, figure_entries) = torque_figures(study, outcomes, tables)?;
     let selection = outcomes
         .iter()
         .map(|o| SelectionEntry {
@@ -181,34 +222,42 @@ pub fn build(
             "at this tempo the torques are mostly gravitational"
         };
         findings.push(format!(
-            "The peak inertial torque reaches {:.1} % of the peak total torque ({}, {}, {} kg): {verdict}.",
+            "The peak inertial torque reaches {:.1} % of the peak total torque ({}, {}, {}, {} kg): {verdict}.",
             100.0 * m.inertial_share,
             m.subject,
-            m.exercise,
+            m.exercise.to_lowercase(),
+            m.device,
             m.load_kg
         ));
     }
     for subject in &study.subjects {
         for exercise in &study.exercises {
-            let at: Vec<&SummaryEntry> = summary
-                .iter()
-                .filter(|s| s.subject == subject.params.id && s.exercise == exercise.name)
-                .collect();
-            if let (Some(lo), Some(hi)) = (at.first(), at.last())
-                && at.len() > 1
-            {
-                {
-                    findings.push(format!(
-                        "{} {}: peak {} torque {:.2} N·m at {} kg and {:.2} N·m at {} kg.",
-                        subject.params.id,
-                        exercise.name,
-                        lo.joint,
-                        lo.peak_torque.mean,
-                        lo.load_kg,
-                        hi.peak_torque.mean,
-                        hi.load_kg
-                    ));
+            let mut parts = Vec::new();
+            let mut joint = "";
+            for device in &study.devices {
+                let at: Vec<String> = summary
+                    .iter()
+                    .filter(|s| {
+                        s.subject == subject.params.id
+                            && s.exercise == exercise.name
+                            && s.device == device.id
+                    })
+                    .map(|s| {
+                        joint = &s.joint;
+                        format!("{:.2} N·m at {} kg", s.peak_torque.mean, s.load_kg)
+                    })
+                    .collect();
+                if !at.is_empty() {
+                    parts.push(format!("{} {}", device.name.to_lowercase(), at.join(", ")));
                 }
+            }
+            if !parts.is_empty() {
+                findings.push(format!(
+                    "{} {}: peak {joint} torque with the {}.",
+                    subject.params.id,
+                    exercise.name.to_lowercase(),
+                    parts.join("; with the ")
+                ));
             }
         }
     }
@@ -306,6 +355,25 @@ pub fn build(
         figures: figure_entries,
         recovery,
         findings,
+        comparison: crate::report_design::comparison(study, tables)?,
+        design: crate::report_design::design(study, design),
     };
+    let mut figures = figures;
+    let mut data = data;
+    let (name, svg) = crate::report_design::inertia_figure(study, design)?;
+    data.figures.push(FigureEntry {
+        section: "design".into(),
+        file: format!("figures/{name}.svg"),
+        caption: format!(
+            "Mass moment of inertia about the driven joint added by each device and by dumbbells of {} kg held at the hand, computed by the model plugins (the paper's Fig. 7).",
+            study
+                .inertia_loads_kg
+                .iter()
+                .map(|l| l.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    });
+    figures.push((name, svg));
     Ok((data, figures))
 }

@@ -3,6 +3,8 @@
 //! Functional core, imperative shell: everything here returns values or typed errors. Nothing prints.
 
 pub mod anthropometry;
+pub mod comparison;
+pub mod design;
 pub mod output;
 pub mod plan;
 pub mod plugins;

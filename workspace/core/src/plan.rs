@@ -38,6 +38,8 @@ pub struct Device {
     pub name: String,
     pub model: String,
     pub config: Value,
+    /// The device file the configuration came from, with its SHA-256.
+    pub file: Option<(PathBuf, String)>,
     pub loads_kg: Vec<f64>,
 }
 
@@ -80,6 +82,10 @@ pub struct Study {
     pub report_title: String,
     pub authors: Vec<String>,
     pub out_dir: Option<PathBuf>,
+    /// Index into `devices` of the device the others are compared with.
+    pub reference_device: usize,
+    /// Dumbbell masses for the inertia comparison, kg.
+    pub inertia_loads_kg: Vec<f64>,
     pub subjects: Vec<Subject>,
     pub exercises: Vec<Exercise>,
     pub devices: Vec<Device>,
@@ -234,6 +240,27 @@ pub fn format_load(kg: f64) -> String {
     format!("{kg}kg")
 }
 
+/// Reads a device file: a YAML mapping that becomes the model plugin's configuration. Returns it with the
+/// file's SHA-256, for provenance.
+fn device_file_config(path: &Path) -> Result<(Value, String), String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read the device file {}: {e}", path.display()))?;
+    let value: Value = serde_yaml::from_str(&text).map_err(|e| {
+        let place = e
+            .location()
+            .map(|l| format!(":{}:{}", l.line(), l.column()))
+            .unwrap_or_default();
+        format!("device file {}{place}: {e}", path.display())
+    })?;
+    if !value.is_object() {
+        return Err(format!(
+            "device file {}: expected a mapping of settings at the top level",
+            path.display()
+        ));
+    }
+    Ok((value, format!("{:x}", Sha256::digest(text.as_bytes()))))
+}
+
 fn merge(into: &mut Value, extra: &Value) {
     if let (Value::Object(a), Value::Object(b)) = (into, extra) {
         for (k, v) in b {
@@ -356,6 +383,7 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
         .collect();
 
     let study_loads: Vec<f64> = raw.loads_kg.iter().map(|l| l.get()).collect();
+    let protocol_dir = file.parent().unwrap_or(Path::new("."));
     let devices: Vec<Device> = raw
         .devices
         .iter()
@@ -372,11 +400,28 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                     "expected at least one load, found none",
                 );
             }
+            let mut config = Value::Object(Default::default());
+            let mut device_file = None;
+            if let Some(name) = &d.file {
+                let path = protocol_dir.join(name);
+                match device_file_config(&path) {
+                    Ok((value, sha)) => {
+                        config = value;
+                        device_file = Some((path, sha));
+                    }
+                    Err(message) => c.fail(format!("devices[{i}].file"), message),
+                }
+            }
+            merge(
+                &mut config,
+                &c.object(&format!("devices[{i}].config"), &d.config),
+            );
             Device {
                 id: d.id.clone(),
                 name: d.name.clone(),
                 model: d.model.clone(),
-                config: c.object(&format!("devices[{i}].config"), &d.config),
+                config,
+                file: device_file,
                 loads_kg: loads,
             }
         })
@@ -528,6 +573,27 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
         }
     }
 
+    let reference_device = match &raw.report.reference_device {
+        None => 0,
+        Some(id) => devices.iter().position(|d| &d.id == id).unwrap_or_else(|| {
+            let known: Vec<&str> = devices.iter().map(|d| d.id.as_str()).collect();
+            c.fail(
+                "report.reference_device",
+                format!(
+                    "expected one of the devices ({}), found `{id}`",
+                    known.join(", ")
+                ),
+            );
+            0
+        }),
+    };
+    if raw.report.inertia_loads_kg.is_empty() {
+        c.fail(
+            "report.inertia_loads_kg",
+            "expected at least one dumbbell mass, found none",
+        );
+    }
+
     if !c.problems.is_empty() {
         return Err(ProtocolError {
             file: file.to_path_buf(),
@@ -550,6 +616,13 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
         reference: raw.study.reference,
         authors: raw.report.authors,
         out_dir: raw.report.out_dir.map(|d| dir.join(d)),
+        reference_device,
+        inertia_loads_kg: raw
+            .report
+            .inertia_loads_kg
+            .iter()
+            .map(|l| l.get())
+            .collect(),
         subjects,
         exercises,
         devices,

@@ -6,6 +6,7 @@ use std::path::Path;
 use armbench_plugin_api::requests::{kinematic_columns, torque_columns};
 use polars::prelude::*;
 
+use crate::comparison;
 use crate::plan::Study;
 use crate::trial::TrialOutcome;
 
@@ -14,6 +15,8 @@ pub struct StudyTables {
     pub reps: DataFrame,
     pub summary: DataFrame,
     pub curves: DataFrame,
+    /// Every device against the reference device, per subject, exercise and load.
+    pub comparison: DataFrame,
 }
 
 /// The trial's identifying columns, repeated `n` times.
@@ -66,7 +69,7 @@ fn samples_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataF
     let mut time = Vec::new();
     let mut percent = Vec::new();
     let mut kin: [Vec<f64>; 6] = Default::default();
-    let mut tau: [Vec<f64>; 9] = Default::default();
+    let mut tau: [Vec<f64>; 10] = Default::default();
     let mut truth = Vec::new();
     let mut used = Vec::new();
     for o in outcomes {
@@ -104,7 +107,7 @@ fn samples_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataF
 fn reps_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFrame> {
     let mut keys = Keys::new();
     let mut joint = Vec::new();
-    let mut cols: [Vec<f64>; 12] = Default::default();
+    let mut cols: [Vec<f64>; 13] = Default::default();
     let (mut rep, mut valid, mut used, mut reason) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for o in outcomes {
@@ -125,6 +128,7 @@ fn reps_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFram
                 r.mean_torque,
                 r.peak_inertial,
                 r.inertia_eff,
+                r.inertia_device,
                 (r.peak_inertial / r.peak_torque).abs(),
             ];
             for (c, v) in cols.iter_mut().zip(values) {
@@ -147,6 +151,7 @@ fn reps_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFram
         "mean_torque_nm",
         "peak_inertial_nm",
         "inertia_eff_kg_m2",
+        "inertia_device_kg_m2",
         "inertial_share",
     ];
     let mut columns = keys.columns();
@@ -194,6 +199,11 @@ fn summary_table(reps: &DataFrame, trials: &DataFrame) -> PolarsResult<DataFrame
     aggs.extend(mean_sd("peak_velocity_deg_s", "peak_velocity_deg_s"));
     aggs.push(col("inertial_share").mean().alias("inertial_share"));
     aggs.push(col("inertia_eff_kg_m2").mean().alias("inertia_eff_kg_m2"));
+    aggs.push(
+        col("inertia_device_kg_m2")
+            .mean()
+            .alias("inertia_device_kg_m2"),
+    );
     let keys: Vec<Expr> = KEYS.iter().map(|k| col(*k)).collect();
     reps.clone()
         .lazy()
@@ -274,13 +284,86 @@ fn curves_table(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFr
 pub fn build(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<StudyTables> {
     let reps = reps_table(study, outcomes)?;
     let trials = trials_table(study, outcomes)?;
-    Ok(StudyTables {
+    let mut tables = StudyTables {
         samples: samples_table(study, outcomes)?,
         summary: summary_table(&reps, &trials)?,
         curves: curves_table(study, outcomes)?,
+        comparison: DataFrame::empty(),
         reps,
-    })
+    };
+    tables.comparison = comparison_table(study, &tables)?;
+    Ok(tables)
 }
+
+/// Peak torque from the summary (mean over the used reps of each rep's peak); the curve measures from the
+/// mean curves, which are what Fig. 6 draws.
+fn comparison_table(study: &Study, tables: &StudyTables) -> PolarsResult<DataFrame> {
+    let reference = &study.devices[study.reference_device];
+    let mut keys = Keys::new();
+    let mut reference_id = Vec::new();
+    let mut values: [Vec<f64>; 9] = Default::default();
+    for subject in &study.subjects {
+        let sid = &subject.params.id;
+        for exercise in &study.exercises {
+            for (di, device) in study.devices.iter().enumerate() {
+                if di == study.reference_device {
+                    continue;
+                }
+                for &load in device
+                    .loads_kg
+                    .iter()
+                    .filter(|l| reference.loads_kg.contains(l))
+                {
+                    let a = tables.curve(sid, &exercise.id, &reference.id, load)?;
+                    let b = tables.curve(sid, &exercise.id, &device.id, load)?;
+                    if a.percent.is_empty() || b.percent.is_empty() {
+                        continue;
+                    }
+                    let peak_a = tables.summary_value(sid, &exercise.id, &reference.id, load)?;
+                    let peak_b = tables.summary_value(sid, &exercise.id, &device.id, load)?;
+                    let row = [
+                        peak_a,
+                        peak_b,
+                        peak_b - peak_a,
+                        100.0 * (peak_b - peak_a) / peak_a.abs(),
+                        comparison::rms_difference(&a.torque_mean, &b.torque_mean),
+                        comparison::pearson(&a.torque_mean, &b.torque_mean),
+                        comparison::cmc(&[&a.torque_mean, &b.torque_mean]),
+                        comparison::signed_peak(&a.inertial_mean),
+                        comparison::signed_peak(&b.inertial_mean),
+                    ];
+                    for (c, v) in values.iter_mut().zip(row) {
+                        c.push(v);
+                    }
+                    keys.subject.push(sid.clone());
+                    keys.exercise.push(exercise.id.clone());
+                    keys.device.push(device.id.clone());
+                    keys.load_kg.push(load);
+                    reference_id.push(reference.id.clone());
+                }
+            }
+        }
+    }
+    let mut columns = keys.columns();
+    columns.push(Column::new("reference".into(), reference_id));
+    for (name, v) in COMPARISON.iter().zip(values) {
+        columns.push(Column::new((*name).into(), v));
+    }
+    frame(columns)
+}
+
+/// The comparison table's measures, in order.
+pub const COMPARISON: [&str; 9] = [
+    "reference_peak_nm",
+    "peak_nm",
+    "peak_difference_nm",
+    "peak_difference_pct",
+    "rms_difference_nm",
+    "pearson_r",
+    "cmc",
+    "reference_peak_inertial_nm",
+    "peak_inertial_nm",
+];
 
 impl StudyTables {
     /// Writes each table as `NAME.parquet` and `NAME.csv` into `dir`.
@@ -290,6 +373,7 @@ impl StudyTables {
             ("reps", &mut self.reps),
             ("summary", &mut self.summary),
             ("curves", &mut self.curves),
+            ("comparison", &mut self.comparison),
         ] {
             ParquetWriter::new(std::fs::File::create(dir.join(format!("{name}.parquet")))?)
                 .finish(df)?;
@@ -355,6 +439,76 @@ impl StudyTables {
     }
 
     /// The mean ± SD torque curve of one condition: (percent, torque mean, torque sd, inertial mean, angle mean).
+    /// The mean peak torque of one condition over its used reps.
+    pub fn summary_value(
+        &self,
+        subject: &str,
+        exercise: &str,
+        device: &str,
+        load_kg: f64,
+    ) -> PolarsResult<f64> {
+        let df = self
+            .summary
+            .clone()
+            .lazy()
+            .filter(
+                col("subject")
+                    .eq(lit(subject))
+                    .and(col("exercise").eq(lit(exercise)))
+                    .and(col("device").eq(lit(device)))
+                    .and(col("load_kg").eq(lit(load_kg))),
+            )
+            .select([col("peak_torque_nm_mean")])
+            .collect()?;
+        Ok(df
+            .column("peak_torque_nm_mean")?
+            .f64()?
+            .get(0)
+            .unwrap_or(f64::NAN))
+    }
+
+    /// The comparison table as rows: keys and the values of [`COMPARISON`].
+    pub fn comparison_rows(&self) -> PolarsResult<Vec<ComparisonRow>> {
+        let df = &self.comparison;
+        let text = |n: &str| -> PolarsResult<Vec<String>> {
+            Ok(df
+                .column(n)?
+                .str()?
+                .iter()
+                .map(|v| v.unwrap_or_default().to_string())
+                .collect())
+        };
+        let num = |n: &str| -> PolarsResult<Vec<f64>> {
+            Ok(df
+                .column(n)?
+                .f64()?
+                .iter()
+                .map(|v| v.unwrap_or(f64::NAN))
+                .collect())
+        };
+        let (subject, exercise, device, reference) = (
+            text("subject")?,
+            text("exercise")?,
+            text("device")?,
+            text("reference")?,
+        );
+        let load = num("load_kg")?;
+        let cols: Vec<Vec<f64>> = COMPARISON
+            .iter()
+            .map(|n| num(n))
+            .collect::<PolarsResult<_>>()?;
+        Ok((0..df.height())
+            .map(|i| ComparisonRow {
+                subject: subject[i].clone(),
+                exercise: exercise[i].clone(),
+                device: device[i].clone(),
+                reference: reference[i].clone(),
+                load_kg: load[i],
+                values: std::array::from_fn(|k| cols[k][i]),
+            })
+            .collect())
+    }
+
     pub fn curve(
         &self,
         subject: &str,
@@ -387,6 +541,7 @@ impl StudyTables {
             torque_mean: get("torque_mean_nm")?,
             torque_sd: get("torque_sd_nm")?,
             inertial_mean: get("inertial_mean_nm")?,
+            inertial_sd: get("inertial_sd_nm")?,
             gravity_mean: get("gravity_mean_nm")?,
             angle_mean: get("angle_mean_deg")?,
         })
@@ -404,12 +559,24 @@ pub struct SummaryRow {
     pub values: [f64; 14],
 }
 
+/// One row of the comparison table; `values` in the order of [`COMPARISON`].
+#[derive(Clone, Debug)]
+pub struct ComparisonRow {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub reference: String,
+    pub load_kg: f64,
+    pub values: [f64; 9],
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct Curve {
     pub percent: Vec<f64>,
     pub torque_mean: Vec<f64>,
     pub torque_sd: Vec<f64>,
     pub inertial_mean: Vec<f64>,
+    pub inertial_sd: Vec<f64>,
     pub gravity_mean: Vec<f64>,
     pub angle_mean: Vec<f64>,
 }

@@ -42,7 +42,7 @@ pub struct RepSamples {
     /// θ_u, θ̇_u, θ̈_u, θ_f, θ̇_f, θ̈_f (rad, rad/s, rad/s²).
     pub kinematics: [Vec<f64>; 6],
     /// In the order of `torque_columns::ALL`.
-    pub torques: [Vec<f64>; 9],
+    pub torques: [Vec<f64>; 10],
     /// Driven-joint torque from the source's noise-free kinematics, when it gave them.
     pub driven_truth: Vec<f64>,
     pub used: Vec<bool>,
@@ -75,6 +75,7 @@ pub struct RepRecord {
     pub mean_torque: f64,
     pub peak_inertial: f64,
     pub inertia_eff: f64,
+    pub inertia_device: f64,
 }
 
 #[derive(Clone, Debug)]
@@ -264,6 +265,7 @@ pub fn run(
         trial_id: trial.id.clone(),
         movement: exercise.movement.clone(),
         rate_hz: rate,
+        nominal_deg: None,
     };
     let angles = ex.call(&request, &markers).map_err(plugin_error(trial))?;
     check_columns(
@@ -337,9 +339,12 @@ pub fn run(
     let torque_request = TorqueRequest {
         trial_id: trial.id.clone(),
         subject: subject.clone(),
+        exercise_id: exercise.id.clone(),
         movement: exercise.movement.clone(),
+        device_id: device.id.clone(),
         load_kg: trial.load_kg,
         driven_joint: driven_joint.clone(),
+        range_deg: exercise.range_deg,
         gravity: study.processing.gravity,
     };
     let kin_table = kinematic_table(&kinematics);
@@ -452,6 +457,7 @@ pub fn run(
             },
             peak_inertial: max_abs_signed(window(tau[driven + 1]).into_iter()),
             inertia_eff: tau[8][w.peak],
+            inertia_device: tau[9][w.peak],
         });
         if r.valid() {
             let resample = |x: &[f64]| normalise::resample(x, w.onset, w.offset, points);

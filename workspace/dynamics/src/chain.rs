@@ -49,6 +49,25 @@ pub struct Body {
     pub com: Point,
 }
 
+impl Body {
+    /// A uniform rod lying along its frame from `start` to `start + length`: its COM is at the middle and its
+    /// centroidal inertia m L²/12, which is how the paper's Table 1 models the exoskeleton's links.
+    pub fn uniform_rod(
+        name: impl Into<String>,
+        frame: Frame,
+        start: f64,
+        length: f64,
+        mass: f64,
+    ) -> Self {
+        Body {
+            name: name.into(),
+            mass,
+            inertia: mass * length * length / 12.0,
+            com: Point::on(frame, start + 0.5 * length, 0.0),
+        }
+    }
+}
+
 /// A zero-free-length spring between two points: V = ½ K |p_b − p_a|².
 #[derive(Clone, Debug, PartialEq)]
 pub struct Spring {
@@ -235,6 +254,16 @@ impl Chain {
             gravity: self.gravity_forces(q),
             spring: self.spring_forces(q),
         }
+    }
+
+    /// Inverse dynamics turned into the net joint moments at the shoulder and the elbow.
+    pub fn joint_torques(
+        &self,
+        q: &Vector2<f64>,
+        qd: &Vector2<f64>,
+        qdd: &Vector2<f64>,
+    ) -> JointTorques {
+        JointTorques::from_parts(&self.inverse_dynamics(q, qd, qdd))
     }
 
     /// The inertia felt along a motion direction s in coordinate space, sᵀ M s: s = (1, 1) is the straight arm

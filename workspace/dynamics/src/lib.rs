@@ -6,9 +6,11 @@
 pub mod arm;
 pub mod chain;
 mod geometry;
+pub mod motion;
 
 pub use arm::{HandLoad, Segment, two_link_arm};
 pub use chain::{Body, Chain, ForceParts, Frame, JointTorques, Point, Spring};
+pub use motion::Motion;
 
 /// Standard gravity, m/s². The paper's numbers (14.92 N·m …) are reproduced with 9.81.
 pub const GRAVITY: f64 = 9.81;

@@ -212,3 +212,117 @@ fn balancer_with_k_a_b_equal_w_l_cancels_the_weight_at_every_angle() {
         assert!(net.norm() < 1e-12, "{} at {i}0°", net.norm());
     }
 }
+
+#[test]
+fn uniform_rod_about_its_end_is_m_l_squared_over_three() {
+    // A rod hinged at one end: I = m L²/3 (the parallel-axis sum m L²/12 + m (L/2)²).
+    let (mass, length) = (0.716, 0.280);
+    let mut chain = Chain::new(0.28, G);
+    chain
+        .bodies
+        .push(Body::uniform_rod("rod", Frame::Upper, 0.0, length, mass));
+    let about_s = chain.inertia_along(&Vector2::new(0.4, 0.0), &Vector2::new(1.0, 0.0));
+    assert!(close(about_s, mass * length * length / 3.0, 1e-14));
+    // Starting 0.1 m out moves the COM, not the centroidal inertia.
+    let rod = Body::uniform_rod("rod", Frame::Fore, 0.1, length, mass);
+    assert!(close(rod.com.along, 0.1 + length / 2.0, 1e-15));
+    assert!(close(rod.inertia, mass * length * length / 12.0, 1e-15));
+}
+
+/// The arm with a load plus two springs: enough to exercise every term.
+fn loaded_sprung_arm() -> Chain {
+    let (u, f) = male();
+    let mut chain = two_link_arm(
+        u,
+        f,
+        Some(HandLoad {
+            mass: 2.0,
+            inertia: 0.001,
+        }),
+        G,
+    );
+    chain.springs.push(Spring {
+        name: "ground to forearm".into(),
+        stiffness: 690.0,
+        a: Point::on(Frame::Ground, 0.03, 0.12),
+        b: Point::on(Frame::Fore, -0.15, 0.02),
+    });
+    chain.springs.push(Spring {
+        name: "upper to forearm".into(),
+        stiffness: 490.0,
+        a: Point::on(Frame::Upper, 0.1, -0.01),
+        b: Point::on(Frame::Fore, 0.3, 0.0),
+    });
+    chain
+}
+
+#[test]
+fn joint_torques_are_the_inverse_dynamics_at_the_joints() {
+    let chain = loaded_sprung_arm();
+    for s in states() {
+        let (q, qd, qdd) = (
+            Vector2::new(s[0], s[3]),
+            Vector2::new(s[1], s[4]),
+            Vector2::new(s[2], s[5]),
+        );
+        let expected = JointTorques::from_parts(&chain.inverse_dynamics(&q, &qd, &qdd));
+        assert_eq!(chain.joint_torques(&q, &qd, &qdd), expected);
+    }
+}
+
+#[test]
+fn a_motions_driven_moment_is_the_shoulder_or_the_elbow_torque() {
+    use crate::motion::Motion;
+    let chain = loaded_sprung_arm();
+    for s in states() {
+        let (th, w, a) = (s[0], s[1], s[2]);
+        for motion in [Motion::StraightArm, Motion::Curl] {
+            let (q, qd, qdd) = (
+                motion.coordinates(th),
+                motion.coordinates(w),
+                motion.coordinates(a),
+            );
+            let parts = chain.inverse_dynamics(&q, &qd, &qdd);
+            let tau = JointTorques::from_parts(&parts);
+            let joint = match motion {
+                Motion::StraightArm => tau.shoulder,
+                Motion::Curl => tau.elbow,
+            };
+            let driven = motion.driven_parts(&parts);
+            for k in 0..3 {
+                assert!(close(driven[k], joint[k], 1e-12), "{motion:?} part {k}");
+            }
+            let still = chain.joint_torques(&q, &Vector2::zeros(), &Vector2::zeros());
+            let held = match motion {
+                Motion::StraightArm => still.shoulder_total(),
+                Motion::Curl => still.elbow_total(),
+            };
+            assert!(close(motion.static_torque(&chain, th), held, 1e-12));
+        }
+    }
+}
+
+#[test]
+fn a_point_weight_needs_m_g_d_sin_theta_and_has_m_d_squared() {
+    use crate::motion::Motion;
+    // 3 kg at the hand of a weightless arm: d = r_u + r_f about the shoulder, r_f about the elbow.
+    let (ru, rf, m) = (0.28, 0.352, 3.0);
+    let mut chain = Chain::new(ru, G);
+    chain.bodies.push(Body {
+        name: "weight".into(),
+        mass: m,
+        inertia: 0.0,
+        com: Point::on(Frame::Fore, rf, 0.0),
+    });
+    for (motion, d) in [(Motion::StraightArm, ru + rf), (Motion::Curl, rf)] {
+        for deg in [0.0, 25.0, 90.0, 130.0] {
+            let th = f64::to_radians(deg);
+            let torque = motion.static_torque(&chain, th);
+            assert!(
+                close(torque, m * G * d * th.sin(), 1e-13),
+                "{motion:?} {deg}°"
+            );
+            assert!(close(motion.inertia(&chain, th), m * d * d, 1e-13));
+        }
+    }
+}

@@ -1,11 +1,11 @@
 //! What the host asks of each kind of plugin. These travel as JSON, so adding an optional field is compatible;
-//! renaming or removing one is an ABI change.
+//! renaming or removing one is an ABI change. Requests ignore unknown fields for the same reason: a newer host
+//! may send a field an older plugin does not know.
 
 use serde::{Deserialize, Serialize};
 
 /// One body segment, every value resolved (de Leva defaults already applied by the host).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct SegmentParams {
     /// Proximal joint to distal joint (for the forearm: elbow to the hand point), m.
     pub length_m: f64,
@@ -25,7 +25,6 @@ impl SegmentParams {
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct SubjectParams {
     pub id: String,
     pub sex: String,
@@ -36,7 +35,6 @@ pub struct SubjectParams {
 
 /// Asks a source plugin for one trial's markers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct CaptureRequest {
     /// `subject/exercise/device/load`, for messages.
     pub trial_id: String,
@@ -60,25 +58,74 @@ pub struct CaptureRequest {
 
 /// Asks an exercise plugin for the generalized coordinates. The input table holds `LABEL.x|y|z` in metres.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct AnglesRequest {
     pub trial_id: String,
     pub movement: String,
     pub rate_hz: f64,
+    /// When given, the plugin ignores the markers and returns the movement's static posture (`theta_u`,
+    /// `theta_f`, one row per value) at these values of its driving coordinate, degrees. Design calculations
+    /// (`armbench design`) use it; a plugin that cannot answer returns an error.
+    #[serde(default)]
+    pub nominal_deg: Option<Vec<f64>>,
 }
 
 /// Asks a model plugin for joint torques. The input table holds `theta_u`, `dtheta_u`, `ddtheta_u`, `theta_f`,
 /// `dtheta_f`, `ddtheta_f` (rad, rad/s, rad/s²).
+///
+/// Unknown fields are ignored on purpose: a newer host may send more than an older plugin knows.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct TorqueRequest {
     pub trial_id: String,
     pub subject: SubjectParams,
+    /// The protocol's exercise id, e.g. `lateral-raise`.
+    #[serde(default)]
+    pub exercise_id: String,
     pub movement: String,
+    /// The protocol's device id, e.g. `exoskeleton`.
+    #[serde(default)]
+    pub device_id: String,
+    /// The nominal resistance of the condition, kg: a dumbbell's mass, or the load a device is set to emulate.
     pub load_kg: f64,
     /// `shoulder` or `elbow`: the joint whose effective inertia is reported.
     pub driven_joint: String,
+    /// Target range of the driving coordinate, degrees from the downward vertical: the range over which a
+    /// device fits its settings.
+    #[serde(default = "default_range")]
+    pub range_deg: [f64; 2],
     pub gravity: f64,
+}
+
+fn default_range() -> [f64; 2] {
+    [0.0, 90.0]
+}
+
+/// What a model plugin reports in its reply's `meta` under `settings`: one entry per adjustable setting the
+/// condition uses (a slide-screw position, a band's pre-stretch). Devices without settings send none.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SettingReport {
+    /// The element the setting belongs to, e.g. `K1`.
+    pub element: String,
+    /// The setting's name, e.g. `l_CA1`.
+    pub parameter: String,
+    pub unit: String,
+    /// The value the torques were computed with.
+    pub used: f64,
+    /// `protocol` when the protocol gave `used`, `fitted` when the plugin computed it.
+    pub source: String,
+    /// The value whose static torque best matches a dumbbell of `load_kg` at the hand over `range_deg`, with
+    /// the device's own weight counted. It may lie outside `limits`; `None` when no value changes the torque.
+    pub fitted: Option<f64>,
+    /// RMS of (device − dumbbell) static driven-joint torque over the range at `fitted`, N·m.
+    pub fitted_rms_nm: Option<f64>,
+    /// The same at `used`, N·m.
+    pub used_rms_nm: f64,
+    /// The range the hardware allows.
+    pub limits: [f64; 2],
+    /// Whether `fitted` lies within `limits`.
+    pub feasible: bool,
+    /// Why a fit is infeasible, or anything else a reader of the design table needs.
+    #[serde(default)]
+    pub note: Option<String>,
 }
 
 /// Column names of a model plugin's reply, in N·m and kg·m².
@@ -91,8 +138,11 @@ pub mod torque_columns {
     pub const ELBOW_INERTIAL: &str = "tau_elbow_inertial";
     pub const ELBOW_GRAVITY: &str = "tau_elbow_gravity";
     pub const ELBOW_SPRING: &str = "tau_elbow_spring";
+    /// Effective inertia about the driven joint of arm and device together, kg·m².
     pub const INERTIA: &str = "inertia_eff";
-    pub const ALL: [&str; 9] = [
+    /// The device's share of `inertia_eff`: what it adds to the bare arm, kg·m² (Fig. 7 of the paper).
+    pub const INERTIA_DEVICE: &str = "inertia_device";
+    pub const ALL: [&str; 10] = [
         SHOULDER,
         SHOULDER_INERTIAL,
         SHOULDER_GRAVITY,
@@ -102,6 +152,7 @@ pub mod torque_columns {
         ELBOW_GRAVITY,
         ELBOW_SPRING,
         INERTIA,
+        INERTIA_DEVICE,
     ];
 }
 

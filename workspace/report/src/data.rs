@@ -16,6 +16,8 @@ pub struct ReportData {
     pub figures: Vec<FigureEntry>,
     pub recovery: Recovery,
     pub findings: Vec<String>,
+    pub comparison: Comparison,
+    pub design: DesignSection,
 }
 
 impl ReportData {
@@ -153,8 +155,103 @@ pub struct SelectionEntry {
     pub rejected: Vec<String>,
 }
 
+/// Every device against the reference device, from the mean curves of the used reps.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    pub reference: String,
+    pub rows: Vec<ComparisonEntry>,
+    pub findings: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ComparisonEntry {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub reference_peak_nm: f64,
+    pub peak_nm: f64,
+    pub peak_difference_nm: f64,
+    pub peak_difference_pct: f64,
+    pub rms_difference_nm: f64,
+    pub pearson_r: f64,
+    /// `None` where the curves differ more between them than over time (the CMC is then undefined).
+    pub cmc: Option<f64>,
+    pub reference_peak_inertial_nm: f64,
+    pub peak_inertial_nm: f64,
+}
+
+/// The design analysis: inertia against dumbbells, the Sec. 3 constraint, and the device settings.
+#[derive(Clone, Debug, Serialize)]
+pub struct DesignSection {
+    pub reference: String,
+    pub inertia_loads_kg: Vec<f64>,
+    /// Fig. 7 as a table: one row per subject and exercise.
+    pub inertia: Vec<InertiaRow>,
+    pub constraints: Vec<ConstraintEntry>,
+    pub settings: Vec<SettingEntry>,
+    /// Each device's formulation and geometry, in the plugin's words.
+    pub devices: Vec<DeviceNoteEntry>,
+    pub inertia_findings: Vec<String>,
+    pub setting_findings: Vec<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct InertiaRow {
+    pub subject: String,
+    pub exercise: String,
+    pub joint: String,
+    /// (device name, kg·mm²) for every device but the reference.
+    pub devices: Vec<(String, f64)>,
+    /// The reference at each of `inertia_loads_kg`, kg·mm².
+    pub reference_kg_mm2: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ConstraintEntry {
+    pub subject: String,
+    pub exercise: String,
+    pub joint: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub device_kg_mm2: f64,
+    pub reference_kg_mm2: f64,
+    pub passes: bool,
+    pub break_even_kg: Option<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SettingEntry {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub setting: String,
+    pub unit: String,
+    pub used: f64,
+    /// `protocol` or `fitted`.
+    pub source: String,
+    pub fitted: Option<f64>,
+    pub difference: Option<f64>,
+    pub used_rms_nm: f64,
+    pub fitted_rms_nm: Option<f64>,
+    pub feasible: bool,
+    pub limits: [f64; 2],
+    pub note: Option<String>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct DeviceNoteEntry {
+    pub device: String,
+    pub exercise: String,
+    pub formulation: Option<String>,
+    pub geometry: Option<String>,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct FigureEntry {
+    /// `results` or `design`: where the template places it.
+    pub section: String,
     pub file: String,
     pub caption: String,
 }

@@ -1,16 +1,24 @@
-//! Fig. 6-style torque curves: mean ± SD of the driven-joint torque over the used reps, one panel per subject,
-//! one colour per load, with the inertial part dashed. Drawn as SVG with text in a font Typst embeds.
+//! The paper's figures, drawn as SVG with text in a font Typst embeds.
+//! Fig. 6: torque curves, mean ± SD over the used reps, colour per load and line style per device, in a grid
+//! whose rows share a y range (total torque above, its inertial part below). Fig. 7: the inertia a device adds
+//! about the driven joint against dumbbells, as grouped bars.
 
 use plotters::prelude::*;
 
 /// The font family named in the SVG; Typst resolves it from its embedded fonts.
 const FONT: &str = "Libertinus Serif";
-const COLOURS: [RGBColor; 4] = [
+const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 96, 39),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(127, 127, 127),
 ];
+
+fn colour(k: usize) -> RGBColor {
+    COLOURS[k % COLOURS.len()]
+}
 
 #[derive(Clone, Debug)]
 pub struct CurveSeries {
@@ -18,7 +26,10 @@ pub struct CurveSeries {
     pub percent: Vec<f64>,
     pub mean: Vec<f64>,
     pub sd: Vec<f64>,
-    pub inertial: Vec<f64>,
+    /// Index into the palette: one per load.
+    pub colour: usize,
+    /// Dashed for every device but the reference.
+    pub dashed: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -28,21 +39,13 @@ pub struct TorquePanel {
     pub series: Vec<CurveSeries>,
 }
 
-fn range_of(panels: &[TorquePanel]) -> (f64, f64) {
+fn range_of<'a>(panels: impl Iterator<Item = &'a TorquePanel>) -> (f64, f64) {
     let mut lo: f64 = 0.0;
     let mut hi: f64 = 0.0;
-    for s in panels.iter().flat_map(|p| &p.series) {
-        for i in 0..s.mean.len() {
-            let sd =
-                s.sd.get(i)
-                    .copied()
-                    .filter(|v| v.is_finite())
-                    .unwrap_or(0.0);
-            for v in [
-                s.mean[i] + sd,
-                s.mean[i] - sd,
-                s.inertial.get(i).copied().unwrap_or(0.0),
-            ] {
+    for s in panels.flat_map(|p| &p.series) {
+        for (m, sd) in s.mean.iter().zip(&s.sd) {
+            let sd = if sd.is_finite() { *sd } else { 0.0 };
+            for v in [m + sd, m - sd] {
                 if v.is_finite() {
                     lo = lo.min(v);
                     hi = hi.max(v);
@@ -52,28 +55,96 @@ fn range_of(panels: &[TorquePanel]) -> (f64, f64) {
     }
     let span = (hi - lo).max(1.0);
     // Headroom above the curves keeps the legend clear of them.
-    (lo - 0.06 * span, hi + 0.42 * span)
+    (lo - 0.06 * span, hi + 0.5 * span)
 }
 
-/// One SVG with the panels side by side and a shared y range, so loads and subjects compare at a glance.
-pub fn torque_figure(panels: &[TorquePanel]) -> Result<String, String> {
-    let (width, height) = (460 * panels.len().max(1) as u32 + 20, 400);
+fn err(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
+
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut ChartContext<
+        '_,
+        DB,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    s: &CurveSeries,
+) -> Result<(), String> {
+    let c = colour(s.colour);
+    let band: Vec<(f64, f64)> = s
+        .percent
+        .iter()
+        .zip(s.mean.iter().zip(&s.sd))
+        .map(|(p, (m, sd))| (*p, m + sd.max(0.0)))
+        .chain(
+            s.percent
+                .iter()
+                .zip(s.mean.iter().zip(&s.sd))
+                .rev()
+                .map(|(p, (m, sd))| (*p, m - sd.max(0.0))),
+        )
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    chart
+        .draw_series(std::iter::once(Polygon::new(
+            band,
+            c.mix(if s.dashed { 0.12 } else { 0.2 }),
+        )))
+        .map_err(err)?;
+    let mean: Vec<(f64, f64)> = s
+        .percent
+        .iter()
+        .copied()
+        .zip(s.mean.iter().copied())
+        .filter(|(_, v)| v.is_finite())
+        .collect();
+    let label = format!("{}: mean ± SD", s.label);
+    if s.dashed {
+        chart
+            .draw_series(DashedLineSeries::new(mean, 7, 4, c.stroke_width(2)))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| {
+                PathElement::new(
+                    vec![(x, y), (x + 7, y), (x + 11, y), (x + 20, y)],
+                    c.stroke_width(2),
+                )
+            });
+    } else {
+        chart
+            .draw_series(LineSeries::new(mean, c.stroke_width(2)))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    }
+    Ok(())
+}
+
+/// The panels in a grid of `columns`, filled row by row. Each row has its own y range.
+pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, String> {
+    let columns = columns.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(columns).max(1);
+    let (width, height) = (460 * columns as u32 + 20, 400 * rows as u32);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE).map_err(err)?;
         // The right margin keeps the last tick label inside the picture.
         let root = root.margin(6, 24, 6, 6);
-        let areas = root.split_evenly((1, panels.len().max(1)));
-        let (y0, y1) = range_of(panels);
-        for (panel, area) in panels.iter().zip(areas) {
+        let areas = root.split_evenly((rows, columns));
+        let ranges: Vec<(f64, f64)> = panels
+            .chunks(columns)
+            .map(|row| range_of(row.iter()))
+            .collect();
+        for (i, (panel, area)) in panels.iter().zip(areas).enumerate() {
+            let (y0, y1) = ranges[i / columns];
             let mut chart = ChartBuilder::on(&area)
                 .caption(&panel.title, (FONT, 22))
                 .margin(8)
                 .x_label_area_size(44)
                 .y_label_area_size(58)
                 .build_cartesian_2d(0f64..100f64, y0..y1)
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
             chart
                 .configure_mesh()
                 .x_desc("Repetition (%)")
@@ -86,60 +157,9 @@ pub fn torque_figure(panels: &[TorquePanel]) -> Result<String, String> {
                 .x_label_formatter(&|v| format!("{v:.0}"))
                 .y_label_formatter(&|v| format!("{v:.0}"))
                 .draw()
-                .map_err(|e| e.to_string())?;
-            for (k, s) in panel.series.iter().enumerate() {
-                let colour = COLOURS[k % COLOURS.len()];
-                let band: Vec<(f64, f64)> = s
-                    .percent
-                    .iter()
-                    .zip(s.mean.iter().zip(&s.sd))
-                    .map(|(p, (m, sd))| (*p, m + sd.max(0.0)))
-                    .chain(
-                        s.percent
-                            .iter()
-                            .zip(s.mean.iter().zip(&s.sd))
-                            .rev()
-                            .map(|(p, (m, sd))| (*p, m - sd.max(0.0))),
-                    )
-                    .filter(|(_, v)| v.is_finite())
-                    .collect();
-                chart
-                    .draw_series(std::iter::once(Polygon::new(band, colour.mix(0.22))))
-                    .map_err(|e| e.to_string())?;
-                let mean: Vec<(f64, f64)> = s
-                    .percent
-                    .iter()
-                    .copied()
-                    .zip(s.mean.iter().copied())
-                    .collect();
-                chart
-                    .draw_series(LineSeries::new(mean, colour.stroke_width(2)))
-                    .map_err(|e| e.to_string())?
-                    .label(format!("{}: mean ± SD", s.label))
-                    .legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-                    });
-                let inertial: Vec<(f64, f64)> = s
-                    .percent
-                    .iter()
-                    .copied()
-                    .zip(s.inertial.iter().copied())
-                    .collect();
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        inertial,
-                        6,
-                        4,
-                        colour.stroke_width(1),
-                    ))
-                    .map_err(|e| e.to_string())?
-                    .label(format!("{}: inertial part", s.label))
-                    .legend(move |(x, y)| {
-                        PathElement::new(
-                            vec![(x, y), (x + 8, y), (x + 12, y), (x + 20, y)],
-                            colour.stroke_width(1),
-                        )
-                    });
+                .map_err(err)?;
+            for s in &panel.series {
+                draw_series(&mut chart, s)?;
             }
             chart
                 .configure_series_labels()
@@ -148,9 +168,123 @@ pub fn torque_figure(panels: &[TorquePanel]) -> Result<String, String> {
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(190, 190, 190))
                 .draw()
-                .map_err(|e| e.to_string())?;
+                .map_err(err)?;
         }
-        root.present().map_err(|e| e.to_string())?;
+        root.present().map_err(err)?;
     }
     Ok(svg)
+}
+
+/// One group of Fig. 7: a subject and movement, with a bar per device or dumbbell mass.
+#[derive(Clone, Debug)]
+pub struct InertiaGroup {
+    pub label: String,
+    /// (bar label, kg·m²); bars with the same label share a colour across groups.
+    pub bars: Vec<(String, f64)>,
+}
+
+/// Grouped bars in kg·mm² (the paper's unit), a legend naming each bar.
+pub fn inertia_figure(groups: &[InertiaGroup]) -> Result<String, String> {
+    let mut names: Vec<String> = Vec::new();
+    for g in groups {
+        for (name, _) in &g.bars {
+            if !names.contains(name) {
+                names.push(name.clone());
+            }
+        }
+    }
+    let top = groups
+        .iter()
+        .flat_map(|g| g.bars.iter().map(|b| b.1 * 1e6))
+        .fold(0.0f64, f64::max)
+        .max(1.0);
+    let n = groups.len().max(1);
+    let per = names.len().max(1) as f64;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (940, 460)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let root = root.margin(6, 24, 6, 6);
+        let mut chart = ChartBuilder::on(&root)
+            .margin(8)
+            .x_label_area_size(50)
+            .y_label_area_size(78)
+            .build_cartesian_2d(0f64..n as f64, 0f64..top * 1.3)
+            .map_err(err)?;
+        let labels: Vec<String> = groups.iter().map(|g| g.label.clone()).collect();
+        chart
+            .configure_mesh()
+            .disable_x_mesh()
+            .x_labels(n * 2 + 1)
+            .x_label_formatter(&|x| {
+                // Labels sit at the group centres (k + 0.5); other ticks stay blank.
+                let k = (x - 0.5).round();
+                if (x - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+                    labels.get(k as usize).cloned().unwrap_or_default()
+                } else {
+                    String::new()
+                }
+            })
+            .y_desc("Mass moment of inertia (kg·mm²)")
+            .y_label_formatter(&|v| format!("{:.0}", v))
+            .label_style((FONT, 14))
+            .axis_desc_style((FONT, 17))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(err)?;
+        let width = 0.8 / per;
+        for (k, name) in names.iter().enumerate() {
+            let c = colour(k);
+            let bars: Vec<Rectangle<(f64, f64)>> = groups
+                .iter()
+                .enumerate()
+                .filter_map(|(gi, g)| {
+                    g.bars.iter().find(|b| &b.0 == name).map(|b| {
+                        let x0 = gi as f64 + 0.1 + k as f64 * width;
+                        Rectangle::new([(x0, 0.0), (x0 + width * 0.92, b.1 * 1e6)], c.filled())
+                    })
+                })
+                .collect();
+            chart
+                .draw_series(bars)
+                .map_err(err)?
+                .label(name.clone())
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 14, y + 5)], c.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FONT, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(190, 190, 190))
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(svg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_bar_and_legend_entry_is_drawn() {
+        let groups = vec![
+            InertiaGroup {
+                label: "male abd-add".into(),
+                bars: vec![("exoskeleton".into(), 0.51), ("1 kg".into(), 0.40)],
+            },
+            InertiaGroup {
+                label: "male elbow".into(),
+                bars: vec![("exoskeleton".into(), 0.036), ("1 kg".into(), 0.124)],
+            },
+        ];
+        let svg = inertia_figure(&groups).expect("svg");
+        // Each bar name has one colour: two bars of it plus its legend swatch.
+        for hex in ["#1F77B4", "#D66027"] {
+            assert_eq!(svg.matches(&format!("fill=\"{hex}\"")).count(), 3, "{hex}");
+        }
+        assert!(svg.contains("male abd-add") && svg.contains("exoskeleton"));
+    }
 }

@@ -113,6 +113,10 @@ pub struct RawDevice {
     pub name: String,
     /// Model plugin that computes the joint torques.
     pub model: String,
+    /// A YAML file describing the device (links, springs, limits), relative to this protocol. Its mapping is the
+    /// plugin's configuration, with `config` merged over it key by key.
+    #[serde(default)]
+    pub file: Option<String>,
     #[serde(default)]
     #[schemars(with = "Option<serde_json::Map<String, serde_json::Value>>")]
     pub config: Option<serde_json::Value>,
@@ -248,7 +252,7 @@ pub struct RawTrialSource {
     pub config: serde_json::Value,
 }
 
-#[derive(Clone, Debug, Default, Deserialize, JsonSchema)]
+#[derive(Clone, Debug, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawReport {
     /// Title on the report's first page; defaults to the study title.
@@ -259,10 +263,32 @@ pub struct RawReport {
     /// Output folder, relative to this file; defaults to `reports/out/<study id>` beside the protocols folder.
     #[serde(default)]
     pub out_dir: Option<String>,
+    /// The device every other device is compared with (Figs. 6-7, the comparison table, the design section);
+    /// defaults to the first device.
+    #[serde(default)]
+    pub reference_device: Option<String>,
+    /// Dumbbell masses whose inertia the inertia comparison (Fig. 7) shows, kg.
+    #[serde(default = "defaults::inertia_loads_kg")]
+    pub inertia_loads_kg: Vec<Positive>,
+}
+
+impl Default for RawReport {
+    fn default() -> Self {
+        RawReport {
+            title: None,
+            authors: Vec::new(),
+            out_dir: None,
+            reference_device: None,
+            inertia_loads_kg: defaults::inertia_loads_kg(),
+        }
+    }
 }
 
 mod defaults {
     use super::*;
+    pub fn inertia_loads_kg() -> Vec<Positive> {
+        vec![Positive(1.0), Positive(3.0), Positive(5.0)]
+    }
     pub fn min_range_fraction() -> Fraction {
         Fraction(0.8)
     }

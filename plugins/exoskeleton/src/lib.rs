@@ -1,0 +1,165 @@
+//! Model plugin for Wu & Chen's spring-loaded upper-limb exoskeleton: the arm of the free-weight plugin plus the
+//! device's links and zero-free-length springs, all on the general chain of `armbench-dynamics`.
+//!
+//! Each movement engages one spring, whose slide-screw setting comes from the protocol or from a fit to the
+//! dumbbell the condition emulates (`fit`). With `formulation: printed` the driven joint follows the paper's
+//! Eqs 8, 10 and 12 as printed (`printed`) and the other joint stays on the corrected model.
+
+mod config;
+mod fit;
+mod geometry;
+mod movement;
+mod printed;
+#[cfg(test)]
+mod tests;
+
+use armbench_dynamics::{Segment, two_link_arm};
+use armbench_plugin_api::requests::{SegmentParams, kinematic_columns, torque_columns as col};
+use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
+use nalgebra::Vector2;
+
+use config::{Device, Formulation};
+use geometry::Rig;
+use printed::{Equation, Params};
+
+pub struct Exoskeleton {
+    device: Device,
+}
+
+fn segment(p: &SegmentParams) -> Segment {
+    Segment {
+        length: p.length_m,
+        mass: p.mass_kg,
+        com_ratio: p.com_ratio,
+        inertia: p.inertia(),
+    }
+}
+
+impl Model for Exoskeleton {
+    const NAME: &'static str = "exoskeleton";
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+
+    fn new(config: &serde_json::Value) -> Result<Self, PluginError> {
+        Ok(Exoskeleton {
+            device: Device::read(config)?,
+        })
+    }
+
+    fn torques(
+        &mut self,
+        request: &TorqueRequest,
+        kinematics: &Table,
+    ) -> Result<Table, PluginError> {
+        let rig = Rig::new(&self.device, request);
+        let direction = match request.driven_joint.as_str() {
+            "shoulder" => Vector2::new(1.0, 1.0),
+            "elbow" => Vector2::new(0.0, 1.0),
+            other => {
+                return Err(PluginError(format!(
+                    "driven_joint: expected `shoulder` or `elbow`, found `{other}`"
+                )));
+            }
+        };
+        let equation = match self.device.formulation {
+            Formulation::Corrected => None,
+            Formulation::Printed => Some(Equation::for_movement(rig.movement, &request.movement)?),
+        };
+        let (engaged, decision) = match (rig.engaged(), rig.movement) {
+            (Some(spec), Some(movement)) => {
+                let decision = fit::decide(
+                    &rig,
+                    spec,
+                    movement,
+                    request,
+                    equation.map(Equation::number),
+                )?;
+                (Some((spec, decision.used)), Some(decision))
+            }
+            _ => (None, None),
+        };
+        let upper = segment(&request.subject.upper_arm);
+        let fore = segment(&request.subject.forearm);
+        let bare = two_link_arm(upper, fore, None, request.gravity);
+        let chain = rig.with_arm(bare.clone(), engaged);
+        let params = Params::new(&rig, &request.subject, engaged);
+
+        let mut inputs = Vec::with_capacity(6);
+        for name in kinematic_columns::ALL {
+            inputs.push(kinematics.require(name)?);
+        }
+        let rows = kinematics.rows()?;
+        let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); col::ALL.len()];
+        // One row across six columns: an index reads plainer than six zipped iterators.
+        #[allow(clippy::needless_range_loop)]
+        for i in 0..rows {
+            let q = Vector2::new(inputs[0][i], inputs[3][i]);
+            let qd = Vector2::new(inputs[1][i], inputs[4][i]);
+            let qdd = Vector2::new(inputs[2][i], inputs[5][i]);
+            let tau = chain.joint_torques(&q, &qd, &qdd);
+            let (mut shoulder, mut elbow) = (tau.shoulder, tau.elbow);
+            let mut inertia = chain.inertia_along(&q, &direction);
+            let mut device = inertia - bare.inertia_along(&q, &direction);
+            // Only the driven joint has a printed equation; the other joint keeps the corrected model's columns.
+            if let Some(equation) = equation {
+                let (theta, ddtheta) = match equation {
+                    Equation::Eq8 | Equation::Eq10 => (q[0], qdd[0]),
+                    Equation::Eq12 => (q[1], qdd[1]),
+                };
+                let p = printed::torque(equation, &params, request.gravity, theta, ddtheta);
+                let parts = [p.inertial, p.gravity, p.spring];
+                match equation {
+                    Equation::Eq8 | Equation::Eq10 => shoulder = parts,
+                    Equation::Eq12 => elbow = parts,
+                }
+                inertia = p.inertia;
+                device = p.device_inertia;
+            }
+            let row = [
+                shoulder.iter().sum(),
+                shoulder[0],
+                shoulder[1],
+                shoulder[2],
+                elbow.iter().sum(),
+                elbow[0],
+                elbow[1],
+                elbow[2],
+                inertia,
+                device,
+            ];
+            for (column, value) in out.iter_mut().zip(row) {
+                column.push(value);
+            }
+        }
+
+        let mut geometry = match engaged {
+            Some((spec, _)) => rig.describe(spec),
+            None => format!(
+                "no spring engaged: none of K1, K2, K3 is set for movement `{}`",
+                request.movement
+            ),
+        };
+        if let Some(equation) = equation {
+            let (driven, other) = match equation {
+                Equation::Eq8 | Equation::Eq10 => ("shoulder", "elbow"),
+                Equation::Eq12 => ("elbow", "shoulder"),
+            };
+            geometry = format!(
+                "{driven} torque from Eq {} as printed; the {other} columns from the corrected model with {geometry}",
+                equation.number()
+            );
+        }
+        let settings: Vec<_> = decision.into_iter().map(|d| d.report).collect();
+        let meta = serde_json::json!({
+            "formulation": self.device.formulation.name(),
+            "geometry": geometry,
+            "settings": settings,
+        });
+        let mut table = Table::new().with_meta(meta);
+        for (name, values) in col::ALL.iter().zip(out) {
+            table.push(*name, values);
+        }
+        Ok(table)
+    }
+}
+
+armbench_plugin_api::export_plugin!(model: Exoskeleton);

@@ -1,0 +1,240 @@
+//! The design analysis and Figs. 6-7 of the bundled study, against model.md's tables and hand calculations.
+
+use armbench_e2e::{armbench, bundled, stderr, variant};
+use serde_json::Value;
+
+fn design_json(protocol: &std::path::Path) -> (Value, std::process::Output) {
+    let o = armbench(&[
+        "design",
+        protocol.to_str().expect("utf-8"),
+        "--format",
+        "json",
+    ]);
+    let json: Value = serde_json::from_slice(&o.stdout)
+        .unwrap_or_else(|e| panic!("design --format json: {e}\n{}", stderr(&o)));
+    (json, o)
+}
+
+fn rows<'a>(json: &'a Value, key: &str) -> &'a Vec<Value> {
+    json[key].as_array().expect("array")
+}
+
+fn find<'a>(list: &'a [Value], pairs: &[(&str, Value)]) -> &'a Value {
+    list.iter()
+        .find(|r| pairs.iter().all(|(k, v)| &r[*k] == v))
+        .unwrap_or_else(|| panic!("no row with {pairs:?}"))
+}
+
+fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or(f64::NAN)
+}
+
+#[test]
+fn fig7_dumbbells_equal_model_md_to_the_unit_and_the_exoskeleton_reproduces_table_1() {
+    let (json, _) = design_json(&bundled());
+    let inertia = rows(&json, "inertia");
+    // model.md, "Facts from the tables": F_h d², kg·mm², and Table 1 for the exoskeleton.
+    for (subject, exercise, exo, dumbbells) in [
+        (
+            "male",
+            "lateral-raise",
+            510_275.0,
+            [399_424.0, 1_198_272.0, 1_997_120.0],
+        ),
+        (
+            "male",
+            "front-raise",
+            208_047.0,
+            [399_424.0, 1_198_272.0, 1_997_120.0],
+        ),
+        ("male", "curl", 35_865.0, [123_904.0, 371_712.0, 619_520.0]),
+        (
+            "female",
+            "lateral-raise",
+            476_861.0,
+            [357_604.0, 1_072_812.0, 1_788_020.0],
+        ),
+        (
+            "female",
+            "front-raise",
+            174_634.0,
+            [357_604.0, 1_072_812.0, 1_788_020.0],
+        ),
+        (
+            "female",
+            "curl",
+            27_651.0,
+            [112_225.0, 336_675.0, 561_125.0],
+        ),
+    ] {
+        for (mass, expected) in [1.0, 3.0, 5.0].iter().zip(dumbbells) {
+            let bar = find(
+                inertia,
+                &[
+                    ("subject", subject.into()),
+                    ("exercise", exercise.into()),
+                    ("device", "dumbbell".into()),
+                    ("load_kg", (*mass).into()),
+                ],
+            );
+            let kg_mm2 = num(&bar["inertia_kg_m2"]) * 1e6;
+            assert_eq!(kg_mm2.round(), expected, "{subject} {exercise} {mass} kg");
+        }
+        let bar = find(
+            inertia,
+            &[
+                ("subject", subject.into()),
+                ("exercise", exercise.into()),
+                ("device", "exoskeleton".into()),
+            ],
+        );
+        let kg_mm2 = num(&bar["inertia_kg_m2"]) * 1e6;
+        assert!(
+            (kg_mm2 - exo).abs() < 0.005 * exo,
+            "{subject} {exercise}: {kg_mm2:.0} vs Table 1's {exo}"
+        );
+    }
+}
+
+#[test]
+fn the_constraint_fails_only_for_abduction_at_1_kg_with_model_md_break_even_masses() {
+    let (json, _) = design_json(&bundled());
+    let constraints = rows(&json, "constraints");
+    assert_eq!(constraints.len(), 12);
+    for c in constraints {
+        let abd_1kg = c["exercise"] == "lateral-raise" && num(&c["load_kg"]) == 1.0;
+        assert_eq!(c["passes"].as_bool(), Some(!abd_1kg), "{c}");
+    }
+    for (subject, expected) in [("male", 1.28), ("female", 1.33)] {
+        let c = find(
+            constraints,
+            &[
+                ("subject", subject.into()),
+                ("exercise", "lateral-raise".into()),
+                ("load_kg", 1.0.into()),
+            ],
+        );
+        let m = num(&c["break_even_kg"]);
+        assert!((m - expected).abs() < 0.005, "{subject}: {m}");
+    }
+}
+
+#[test]
+fn fitted_spring_settings_match_hand_calculations() {
+    let (json, _) = design_json(&bundled());
+    let settings = rows(&json, "settings");
+    assert_eq!(settings.len(), 12);
+    let g = 9.81;
+    let setting = |subject: &str, exercise: &str, load: f64| {
+        find(
+            settings,
+            &[
+                ("subject", subject.into()),
+                ("exercise", exercise.into()),
+                ("load_kg", load.into()),
+            ],
+        )
+    };
+    // Curl, male, 1 kg: K3 l_EB3 l_SA3 = g (F_h r_f − ½ m_4 l_4), K3 = 690 N/m, l_EB3 = 0.150 m, m_4 = 0.867 kg.
+    let expected = g * (0.352 - 0.5 * 0.867 * 0.352) / (690.0 * 0.150) * 1000.0;
+    let curl = setting("male", "curl", 1.0);
+    assert_eq!(curl["parameter"], "l_SA3");
+    assert_eq!(curl["source"], "protocol");
+    assert_eq!(num(&curl["used"]), 15.0, "Table 3");
+    assert!((num(&curl["fitted"]) - expected).abs() < 0.01, "{curl}");
+    // K2 acts like a weight K2 l_SA2 at the hand: the setting rises g/K2 = 20.0 mm per kg.
+    let slope = (num(&setting("male", "front-raise", 3.0)["fitted"])
+        - num(&setting("male", "front-raise", 1.0)["fitted"]))
+        / 2.0;
+    assert!((slope - 1000.0 * g / 490.0).abs() < 1e-6, "{slope}");
+    // Abduction, male, 1 kg: the links' own moment 1.3825 kg·m exceeds the dumbbell's 0.632 kg·m.
+    let abd = setting("male", "lateral-raise", 1.0);
+    let needed = (0.632 - (3.47 * 0.2556 + 0.5 * 0.716 * 0.280 + 0.867 * (0.280 + 0.176))) * g
+        / (1421.0 * 0.155)
+        * 1000.0;
+    assert!(
+        (num(&abd["fitted"]) - needed).abs() < 0.1,
+        "{abd} vs {needed}"
+    );
+    assert_eq!(abd["feasible"], false);
+}
+
+#[test]
+fn design_prints_its_tables_and_fails_clearly_on_an_infeasible_target() {
+    let o = armbench(&["design", bundled().to_str().expect("utf-8")]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    for needle in [
+        "Inertia constraint",
+        "K1 l_CA1",
+        "K2 l_SA2",
+        "K3 l_SA3",
+        "510,",
+    ] {
+        assert!(out.contains(needle), "{needle} missing from:\n{out}");
+    }
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("male lateral-raise exoskeleton at 1 kg needs l_CA1 = −")
+            && err.contains("1–160 mm"),
+        "{err}"
+    );
+}
+
+#[test]
+fn design_succeeds_when_every_target_is_reachable() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let protocol = variant(
+        dir.path(),
+        "reachable.yaml",
+        &[(
+            "    file: devices/wu-chen-prototype.yaml\n",
+            "    file: devices/wu-chen-prototype.yaml\n    loads_kg: [3]\n",
+        )],
+    );
+    let o = armbench(&[
+        "design",
+        protocol.to_str().expect("utf-8"),
+        "--format",
+        "csv",
+        "--table",
+        "settings",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(csv.lines().count(), 1 + 6, "{csv}");
+    assert!(csv.lines().skip(1).all(|l| l.contains(",true,")), "{csv}");
+}
+
+#[test]
+fn the_report_states_the_comparison_and_the_design_findings() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("out");
+    let o = armbench(&[
+        "run",
+        bundled().to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let data: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("data.json")).expect("data"))
+            .expect("json");
+    let comparison = data["comparison"]["rows"].as_array().expect("rows");
+    assert_eq!(comparison.len(), 12);
+    for r in comparison {
+        let (r_, d) = (num(&r["pearson_r"]), num(&r["peak_difference_nm"]));
+        assert!((-1.0..=1.0).contains(&r_), "{r}");
+        assert!(
+            (d - (num(&r["peak_nm"]) - num(&r["reference_peak_nm"]))).abs() < 1e-9,
+            "{r}"
+        );
+    }
+    let findings = data["design"]["inertia_findings"].to_string();
+    assert!(
+        findings.contains("male lateral raise") && findings.contains("breaks even with a 1.28 kg"),
+        "{findings}"
+    );
+    let settings = data["design"]["setting_findings"].to_string();
+    assert!(settings.contains("outside the 1–160 mm"), "{settings}");
+}

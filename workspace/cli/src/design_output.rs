@@ -1,0 +1,392 @@
+//! `armbench design` output: the inertia constraint, the dumbbell inertias and the device settings, as aligned
+//! text for people, or JSON and CSV for scripts.
+
+use armbench_core::design::{ConstraintRow, Design, InertiaBar, SettingRow};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    Text,
+    Json,
+    Csv,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Which {
+    Constraints,
+    Inertia,
+    Settings,
+}
+
+/// kg·m² as kg·mm² with thousands separators, the unit of the paper's Table 1.
+pub fn kg_mm2(v: f64) -> String {
+    let whole = (v * 1e6).round() as i64;
+    let digits = whole.unsigned_abs().to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    if whole < 0 { format!("−{out}") } else { out }
+}
+
+fn signed(v: f64, digits: usize) -> String {
+    let s = format!("{v:.digits$}");
+    s.replace('-', "−")
+}
+
+fn aligned(header: &[&str], rows: &[Vec<String>]) -> String {
+    let mut widths: Vec<usize> = header.iter().map(|h| h.chars().count()).collect();
+    for row in rows {
+        for (w, cell) in widths.iter_mut().zip(row) {
+            *w = (*w).max(cell.chars().count());
+        }
+    }
+    let line = |cells: Vec<String>| {
+        let mut s = String::new();
+        for (i, (cell, w)) in cells.iter().zip(&widths).enumerate() {
+            let pad = w - cell.chars().count();
+            // Text left, numbers right: a column is numeric when its header says a unit.
+            let numeric = header[i].contains('(') || header[i].ends_with("kg");
+            if numeric {
+                s.push_str(&" ".repeat(pad));
+                s.push_str(cell);
+            } else {
+                s.push_str(cell);
+                s.push_str(&" ".repeat(pad));
+            }
+            s.push_str("  ");
+        }
+        s.trim_end().to_string()
+    };
+    let mut out = line(header.iter().map(|h| h.to_string()).collect());
+    out.push('\n');
+    for row in rows {
+        out.push_str(&line(row.clone()));
+        out.push('\n');
+    }
+    out
+}
+
+fn constraint_cells(c: &ConstraintRow) -> Vec<String> {
+    vec![
+        c.subject.clone(),
+        c.exercise.clone(),
+        c.joint.clone(),
+        c.device.clone(),
+        format!("{}", c.load_kg),
+        kg_mm2(c.device_inertia_kg_m2),
+        kg_mm2(c.reference_inertia_kg_m2),
+        if c.passes { "pass" } else { "FAIL" }.into(),
+        c.break_even_kg.map_or("–".into(), |m| format!("{m:.2}")),
+    ]
+}
+
+fn setting_cells(s: &SettingRow) -> Vec<String> {
+    let r = &s.report;
+    let used = if r.source == "protocol" {
+        format!("{:.1}", r.used)
+    } else {
+        format!("{:.1} (fitted)", r.used)
+    };
+    vec![
+        s.subject.clone(),
+        s.exercise.clone(),
+        s.device.clone(),
+        format!("{}", s.load_kg),
+        format!("{} {}", r.element, r.parameter),
+        used,
+        r.fitted.map_or("–".into(), |f| signed(f, 1)),
+        r.fitted.map_or("–".into(), |f| signed(f - r.used, 1)),
+        format!("{:.2}", r.used_rms_nm),
+        r.fitted_rms_nm.map_or("–".into(), |v| format!("{v:.2}")),
+        if r.feasible {
+            "yes".into()
+        } else {
+            format!("NO: outside {}–{} {}", r.limits[0], r.limits[1], r.unit)
+        },
+    ]
+}
+
+fn inertia_text(design: &Design) -> String {
+    // One row per subject × exercise: each other device, then the reference at each mass.
+    let mut keys: Vec<(&str, &str, &str)> = Vec::new();
+    for b in &design.inertia {
+        let k = (b.subject.as_str(), b.exercise.as_str(), b.joint.as_str());
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    // A device's own inertia does not change with its setting: one column per device, at its first load.
+    let of = |k: &(&str, &str, &str)| -> Vec<&InertiaBar> {
+        let mut bars: Vec<&InertiaBar> = Vec::new();
+        for b in design
+            .inertia
+            .iter()
+            .filter(|b| b.subject == k.0 && b.exercise == k.1)
+        {
+            if b.device == design.reference_device || !bars.iter().any(|x| x.device == b.device) {
+                bars.push(b);
+            }
+        }
+        bars
+    };
+    let mut header: Vec<String> = vec!["subject".into(), "exercise".into(), "joint".into()];
+    if let Some(first) = keys.first() {
+        for b in of(first) {
+            header.push(if b.device == design.reference_device {
+                format!("{} {} kg (kg·mm²)", b.device, b.load_kg)
+            } else {
+                format!("{} (kg·mm²)", b.device)
+            });
+        }
+    }
+    let rows: Vec<Vec<String>> = keys
+        .iter()
+        .map(|k| {
+            let mut row = vec![k.0.to_string(), k.1.to_string(), k.2.to_string()];
+            row.extend(of(k).iter().map(|b| kg_mm2(b.inertia_kg_m2)));
+            row
+        })
+        .collect();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    aligned(&header, &rows)
+}
+
+const CONSTRAINT_HEADER: [&str; 9] = [
+    "subject",
+    "exercise",
+    "joint",
+    "device",
+    "load kg",
+    "device (kg·mm²)",
+    "dumbbell (kg·mm²)",
+    "verdict",
+    "break-even kg",
+];
+
+const SETTING_HEADER: [&str; 11] = [
+    "subject",
+    "exercise",
+    "device",
+    "load kg",
+    "setting",
+    "used (mm)",
+    "fitted (mm)",
+    "fitted − used (mm)",
+    "rms at used (N·m)",
+    "rms at fitted (N·m)",
+    "feasible",
+];
+
+pub fn text(design: &Design, which: Option<Which>) -> String {
+    let mut out = String::new();
+    let show = |w: Which| which.is_none_or(|x| x == w);
+    if show(Which::Inertia) {
+        out.push_str(&format!(
+            "Inertia added about the driven joint (the paper's Fig. 7), kg·mm²; reference device: {}\n",
+            design.reference_device
+        ));
+        out.push_str(&inertia_text(design));
+        out.push('\n');
+    }
+    if show(Which::Constraints) {
+        out.push_str(
+            "Inertia constraint (Sec. 3, corrected): a device set to a load must add less inertia than a dumbbell of that mass\n",
+        );
+        let rows: Vec<Vec<String>> = design.constraints.iter().map(constraint_cells).collect();
+        if rows.is_empty() {
+            out.push_str("(none: no device besides the reference)\n");
+        } else {
+            out.push_str(&aligned(&CONSTRAINT_HEADER, &rows));
+        }
+        out.push('\n');
+    }
+    if show(Which::Settings) {
+        out.push_str(
+            "Settings: used = the protocol's; fitted = the value whose static torque best matches a dumbbell of the load over the exercise's range, the device's own weight counted; rms = static torque error over the range\n",
+        );
+        let rows: Vec<Vec<String>> = design.settings.iter().map(setting_cells).collect();
+        if rows.is_empty() {
+            out.push_str("(none: no device reports adjustable settings)\n");
+        } else {
+            out.push_str(&aligned(&SETTING_HEADER, &rows));
+        }
+        for d in &design.devices {
+            if let Some(g) = &d.geometry {
+                out.push_str(&format!(
+                    "{} in {}: {} formulation; {g}\n",
+                    d.device,
+                    d.exercise,
+                    d.formulation.as_deref().unwrap_or("unstated")
+                ));
+            }
+        }
+    }
+    out
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| x.to_string())
+}
+
+pub fn csv(design: &Design, which: Which) -> String {
+    let mut out = String::new();
+    let mut row = |cells: Vec<String>| {
+        let line: Vec<String> = cells.iter().map(|c| csv_field(c)).collect();
+        out.push_str(&line.join(","));
+        out.push('\n');
+    };
+    match which {
+        Which::Constraints => {
+            row([
+                "subject",
+                "exercise",
+                "movement",
+                "joint",
+                "device",
+                "load_kg",
+                "device_inertia_kg_m2",
+                "reference_inertia_kg_m2",
+                "passes",
+                "break_even_kg",
+            ]
+            .map(String::from)
+            .to_vec());
+            for c in &design.constraints {
+                row(vec![
+                    c.subject.clone(),
+                    c.exercise.clone(),
+                    c.movement.clone(),
+                    c.joint.clone(),
+                    c.device.clone(),
+                    c.load_kg.to_string(),
+                    c.device_inertia_kg_m2.to_string(),
+                    c.reference_inertia_kg_m2.to_string(),
+                    c.passes.to_string(),
+                    opt(c.break_even_kg),
+                ]);
+            }
+        }
+        Which::Inertia => {
+            row([
+                "subject",
+                "exercise",
+                "movement",
+                "joint",
+                "device",
+                "load_kg",
+                "inertia_kg_m2",
+            ]
+            .map(String::from)
+            .to_vec());
+            for b in &design.inertia {
+                row(vec![
+                    b.subject.clone(),
+                    b.exercise.clone(),
+                    b.movement.clone(),
+                    b.joint.clone(),
+                    b.device.clone(),
+                    b.load_kg.to_string(),
+                    b.inertia_kg_m2.to_string(),
+                ]);
+            }
+        }
+        Which::Settings => {
+            row([
+                "subject",
+                "exercise",
+                "movement",
+                "device",
+                "load_kg",
+                "element",
+                "parameter",
+                "unit",
+                "used",
+                "source",
+                "fitted",
+                "fitted_rms_nm",
+                "used_rms_nm",
+                "limit_low",
+                "limit_high",
+                "feasible",
+                "note",
+            ]
+            .map(String::from)
+            .to_vec());
+            for s in &design.settings {
+                let r = &s.report;
+                row(vec![
+                    s.subject.clone(),
+                    s.exercise.clone(),
+                    s.movement.clone(),
+                    s.device.clone(),
+                    s.load_kg.to_string(),
+                    r.element.clone(),
+                    r.parameter.clone(),
+                    r.unit.clone(),
+                    r.used.to_string(),
+                    r.source.clone(),
+                    opt(r.fitted),
+                    opt(r.fitted_rms_nm),
+                    r.used_rms_nm.to_string(),
+                    r.limits[0].to_string(),
+                    r.limits[1].to_string(),
+                    r.feasible.to_string(),
+                    r.note.clone().unwrap_or_default(),
+                ]);
+            }
+        }
+    }
+    out
+}
+
+/// One sentence per infeasible setting, for the error message.
+pub fn infeasible_lines(design: &Design) -> Vec<String> {
+    design
+        .infeasible()
+        .map(|s| {
+            let r = &s.report;
+            let needed = r.fitted.map_or("no value".into(), |f| {
+                format!("{} = {} {}", r.parameter, signed(f, 1), r.unit)
+            });
+            let mut line = format!(
+                "{} {} {} at {} kg needs {needed}, but the hardware allows {}–{} {}",
+                s.subject, s.exercise, s.device, s.load_kg, r.limits[0], r.limits[1], r.unit
+            );
+            if let Some(note) = &r.note {
+                line.push_str(&format!(" ({note})"));
+            }
+            line
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn inertias_print_in_the_papers_unit_with_separators() {
+        assert_eq!(kg_mm2(0.399_424), "399,424");
+        assert_eq!(kg_mm2(1.997_12), "1,997,120");
+        assert_eq!(kg_mm2(0.035_865), "35,865");
+        assert_eq!(kg_mm2(-0.000_5), "−500");
+    }
+
+    #[test]
+    fn csv_quotes_what_needs_it() {
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"hi\""), "\"say \"\"hi\"\"\"");
+        assert_eq!(csv_field("plain"), "plain");
+    }
+}
