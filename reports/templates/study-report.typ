@@ -183,6 +183,18 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 #for f in data.design.setting_findings [- #f
 ]
 
+#if data.design.errata.len() > 0 [
+#figure(
+  table(
+    columns: 8,
+    align: (left, left, left, right, right, right, right, right),
+    table.header[Subject][Exercise][Device][Load (kg)][Top torque, corrected (N·m)][As printed (N·m)][Inertia, corrected (kg·mm²)][As printed (kg·mm²)],
+    ..data.design.errata.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), num(e.corrected_top_nm), num(e.printed_top_nm), thousands(e.corrected_kg_mm2), thousands(e.printed_kg_mm2))).flatten(),
+  ),
+  caption: [What the errata change: the static driven-joint torque at the top of each exercise's range and the inertia each device adds, from the corrected model and from the paper's Eqs 7-12 evaluated exactly as printed (wrong gravity signs in Eqs 7 and 9, parallel-axis terms counted twice, the K1 potential in place of its torque, K3 placed above the shoulder).],
+)
+]
+
 Where the protocol's settings come from a publication, as the bundled study's come from the paper's Table 3, the lines above test them against the model. The paper's Table 3 cannot be derived from its own data: a column whose slope matches the model's still needs an offset that the paper does not explain, and a column whose slope differs acts as if its spring had another stiffness than the one the paper gives. The model's settings are therefore shown beside the protocol's, not fitted to reproduce them.
 
 = Repetition selection

@@ -238,3 +238,35 @@ fn the_report_states_the_comparison_and_the_design_findings() {
     let settings = data["design"]["setting_findings"].to_string();
     assert!(settings.contains("outside the 1–160 mm"), "{settings}");
 }
+
+#[test]
+fn the_printed_equations_flip_the_dumbbells_gravity_and_double_its_inertia() {
+    // Errata 2 and 3: Eqs 7 and 9 print − g sin θ, and count F_h d² twice; Eq 11 is right.
+    let (json, _) = design_json(&bundled());
+    let errata = rows(&json, "errata");
+    assert_eq!(errata.len(), 24);
+    for e in errata.iter().filter(|e| e["device"] == "dumbbell") {
+        let (c, p) = (num(&e["corrected_top_nm"]), num(&e["printed_top_nm"]));
+        let expected = if e["exercise"] == "curl" { c } else { -c };
+        assert!((p - expected).abs() < 1e-9, "{e}");
+        let (ci, pi) = (
+            num(&e["corrected_inertia_kg_m2"]),
+            num(&e["printed_inertia_kg_m2"]),
+        );
+        assert!((pi - 2.0 * ci).abs() < 1e-12, "{e}");
+    }
+    // Male lateral raise, 1 kg at 90°: 14.92 N·m (model.md) corrected.
+    let male = find(
+        errata,
+        &[
+            ("subject", "male".into()),
+            ("exercise", "lateral-raise".into()),
+            ("device", "dumbbell".into()),
+            ("load_kg", 1.0.into()),
+        ],
+    );
+    assert!(
+        (num(&male["corrected_top_nm"]) - 14.92).abs() < 0.005,
+        "{male}"
+    );
+}

@@ -1,7 +1,7 @@
 //! `armbench design` output: the inertia constraint, the dumbbell inertias and the device settings, as aligned
 //! text for people, or JSON and CSV for scripts.
 
-use armbench_core::design::{ConstraintRow, Design, InertiaBar, SettingRow};
+use armbench_core::design::{ConstraintRow, Design, ErrataRow, InertiaBar, SettingRow};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
@@ -15,20 +15,12 @@ pub enum Which {
     Constraints,
     Inertia,
     Settings,
+    Errata,
 }
 
 /// kg·m² as kg·mm² with thousands separators, the unit of the paper's Table 1.
 pub fn kg_mm2(v: f64) -> String {
-    let whole = (v * 1e6).round() as i64;
-    let digits = whole.unsigned_abs().to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i).is_multiple_of(3) {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    if whole < 0 { format!("−{out}") } else { out }
+    armbench_report::thousands(v * 1e6)
 }
 
 fn signed(v: f64, digits: usize) -> String {
@@ -180,6 +172,30 @@ const SETTING_HEADER: [&str; 11] = [
     "feasible",
 ];
 
+const ERRATA_HEADER: [&str; 8] = [
+    "subject",
+    "exercise",
+    "device",
+    "load kg",
+    "top torque, corrected (N·m)",
+    "as printed (N·m)",
+    "inertia, corrected (kg·mm²)",
+    "as printed (kg·mm²)",
+];
+
+fn errata_cells(e: &ErrataRow) -> Vec<String> {
+    vec![
+        e.subject.clone(),
+        e.exercise.clone(),
+        e.device.clone(),
+        format!("{}", e.load_kg),
+        signed(e.corrected_top_nm, 2),
+        signed(e.printed_top_nm, 2),
+        kg_mm2(e.corrected_inertia_kg_m2),
+        kg_mm2(e.printed_inertia_kg_m2),
+    ]
+}
+
 pub fn text(design: &Design, which: Option<Which>) -> String {
     let mut out = String::new();
     let show = |w: Which| which.is_none_or(|x| x == w);
@@ -201,6 +217,14 @@ pub fn text(design: &Design, which: Option<Which>) -> String {
         } else {
             out.push_str(&aligned(&CONSTRAINT_HEADER, &rows));
         }
+        out.push('\n');
+    }
+    if show(Which::Errata) && !design.errata.is_empty() {
+        out.push_str(
+            "What the paper's equations as printed (Eqs 7-12) would give: static driven-joint torque at the top of the range, and the inertia added\n",
+        );
+        let rows: Vec<Vec<String>> = design.errata.iter().map(errata_cells).collect();
+        out.push_str(&aligned(&ERRATA_HEADER, &rows));
         out.push('\n');
     }
     if show(Which::Settings) {
@@ -298,6 +322,34 @@ pub fn csv(design: &Design, which: Which) -> String {
                     b.device.clone(),
                     b.load_kg.to_string(),
                     b.inertia_kg_m2.to_string(),
+                ]);
+            }
+        }
+        Which::Errata => {
+            row([
+                "subject",
+                "exercise",
+                "device",
+                "load_kg",
+                "top_deg",
+                "corrected_top_nm",
+                "printed_top_nm",
+                "corrected_inertia_kg_m2",
+                "printed_inertia_kg_m2",
+            ]
+            .map(String::from)
+            .to_vec());
+            for e in &design.errata {
+                row(vec![
+                    e.subject.clone(),
+                    e.exercise.clone(),
+                    e.device.clone(),
+                    e.load_kg.to_string(),
+                    e.top_deg.to_string(),
+                    e.corrected_top_nm.to_string(),
+                    e.printed_top_nm.to_string(),
+                    e.corrected_inertia_kg_m2.to_string(),
+                    e.printed_inertia_kg_m2.to_string(),
                 ]);
             }
         }

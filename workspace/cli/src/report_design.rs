@@ -334,6 +334,21 @@ pub fn design(study: &Study, design: &Design) -> DesignSection {
             })
             .collect(),
         setting_findings: setting_findings(study, design),
+        errata: design
+            .errata
+            .iter()
+            .map(|e| ErrataEntry {
+                subject: e.subject.clone(),
+                exercise: exercise_name(study, &e.exercise),
+                device: e.device.clone(),
+                load_kg: e.load_kg,
+                top_deg: e.top_deg,
+                corrected_top_nm: e.corrected_top_nm,
+                printed_top_nm: e.printed_top_nm,
+                corrected_kg_mm2: e.corrected_inertia_kg_m2 * 1e6,
+                printed_kg_mm2: e.printed_inertia_kg_m2 * 1e6,
+            })
+            .collect(),
     }
 }
 

@@ -57,6 +57,21 @@ pub struct SettingRow {
     pub report: SettingReport,
 }
 
+/// What the printed equations change, for one condition: the static driven-joint torque at the top of the range
+/// and the inertia the device adds, as corrected and as printed.
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrataRow {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub top_deg: f64,
+    pub corrected_top_nm: f64,
+    pub printed_top_nm: f64,
+    pub corrected_inertia_kg_m2: f64,
+    pub printed_inertia_kg_m2: f64,
+}
+
 /// What a model plugin said about its own formulation and geometry.
 #[derive(Clone, Debug, Serialize)]
 pub struct DeviceNote {
@@ -74,6 +89,8 @@ pub struct Design {
     pub constraints: Vec<ConstraintRow>,
     pub settings: Vec<SettingRow>,
     pub devices: Vec<DeviceNote>,
+    /// For every device whose plugin offers `formulation: printed`.
+    pub errata: Vec<ErrataRow>,
 }
 
 impl Design {
@@ -146,6 +163,8 @@ fn posture(study: &Study, exercise: &Exercise, plugin: &LoadedPlugin) -> Result<
 /// What one model plugin says about one condition.
 struct Answer {
     inertia: f64,
+    /// The driven joint's static torque at the last posture, the top of the range.
+    top_torque: f64,
     settings: Vec<SettingReport>,
     formulation: Option<String>,
     geometry: Option<String>,
@@ -193,6 +212,15 @@ fn ask(
                 torque_columns::INERTIA_DEVICE
             ))
         })?;
+    let driven = if posture.driven_joint == "elbow" {
+        torque_columns::ELBOW
+    } else {
+        torque_columns::SHOULDER
+    };
+    let top_torque = reply
+        .get(driven)
+        .and_then(|v| v.last().copied())
+        .unwrap_or(f64::NAN);
     let settings = match reply.meta.get("settings") {
         None | Some(serde_json::Value::Null) => Vec::new(),
         Some(v) => serde_json::from_value(v.clone()).map_err(|e| {
@@ -211,6 +239,7 @@ fn ask(
     };
     Ok(Answer {
         inertia,
+        top_torque,
         settings,
         formulation: text("formulation"),
         geometry: text("geometry"),
@@ -242,7 +271,21 @@ pub fn analyse(study: &Study, plugins: &StudyPlugins) -> Result<Design, String> 
         constraints: Vec::new(),
         settings: Vec::new(),
         devices: Vec::new(),
+        errata: Vec::new(),
     };
+    // The same devices with the paper's equations as printed, where their plugins offer them.
+    let printed: Vec<Option<Device>> = study
+        .devices
+        .iter()
+        .zip(&plugins.models)
+        .map(|(d, p)| {
+            let mut device = d.clone();
+            if let serde_json::Value::Object(config) = &mut device.config {
+                config.insert("formulation".into(), "printed".into());
+            }
+            p.instantiate(&device.config).ok().map(|_| device)
+        })
+        .collect();
     for (ei, exercise) in study.exercises.iter().enumerate() {
         let posture = posture(study, exercise, plugins.exercises[ei])?;
         for subject in &study.subjects {
@@ -281,6 +324,31 @@ pub fn analyse(study: &Study, plugins: &StudyPlugins) -> Result<Design, String> 
                         &posture,
                         load,
                     )?;
+                    // A printed-only failure must not hide the corrected answers.
+                    if let Some(b) = printed[di].as_ref().and_then(|p| {
+                        ask(
+                            study,
+                            subject,
+                            exercise,
+                            p,
+                            plugins.models[di],
+                            &posture,
+                            load,
+                        )
+                        .ok()
+                    }) {
+                        design.errata.push(ErrataRow {
+                            subject: subject.params.id.clone(),
+                            exercise: exercise.id.clone(),
+                            device: device.id.clone(),
+                            load_kg: load,
+                            top_deg: exercise.range_deg[1],
+                            corrected_top_nm: a.top_torque,
+                            printed_top_nm: b.top_torque,
+                            corrected_inertia_kg_m2: a.inertia,
+                            printed_inertia_kg_m2: b.inertia,
+                        });
+                    }
                     if !design
                         .devices
                         .iter()

@@ -194,6 +194,21 @@ pub struct DesignSection {
     pub devices: Vec<DeviceNoteEntry>,
     pub inertia_findings: Vec<String>,
     pub setting_findings: Vec<String>,
+    /// What the paper's equations as printed would give instead.
+    pub errata: Vec<ErrataEntry>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ErrataEntry {
+    pub subject: String,
+    pub exercise: String,
+    pub device: String,
+    pub load_kg: f64,
+    pub top_deg: f64,
+    pub corrected_top_nm: f64,
+    pub printed_top_nm: f64,
+    pub corrected_kg_mm2: f64,
+    pub printed_kg_mm2: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]

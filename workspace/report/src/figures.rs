@@ -175,6 +175,19 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
     Ok(svg)
 }
 
+/// An integer with thousands separators, as the paper prints kg·mm².
+pub fn thousands(v: f64) -> String {
+    let digits = format!("{:.0}", v.abs());
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    if v < -0.5 { format!("−{out}") } else { out }
+}
+
 /// One group of Fig. 7: a subject and movement, with a bar per device or dumbbell mass.
 #[derive(Clone, Debug)]
 pub struct InertiaGroup {
@@ -209,7 +222,8 @@ pub fn inertia_figure(groups: &[InertiaGroup]) -> Result<String, String> {
             .margin(8)
             .x_label_area_size(50)
             .y_label_area_size(78)
-            .build_cartesian_2d(0f64..n as f64, 0f64..top * 1.3)
+            // Headroom keeps the legend above the tallest bars.
+            .build_cartesian_2d(0f64..n as f64, 0f64..top * 1.5)
             .map_err(err)?;
         let labels: Vec<String> = groups.iter().map(|g| g.label.clone()).collect();
         chart
@@ -226,7 +240,7 @@ pub fn inertia_figure(groups: &[InertiaGroup]) -> Result<String, String> {
                 }
             })
             .y_desc("Mass moment of inertia (kg·mm²)")
-            .y_label_formatter(&|v| format!("{:.0}", v))
+            .y_label_formatter(&|v| thousands(*v))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 17))
             .light_line_style(RGBColor(235, 235, 235))

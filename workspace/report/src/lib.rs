@@ -6,7 +6,9 @@ mod figures;
 mod world;
 
 pub use data::*;
-pub use figures::{CurveSeries, InertiaGroup, TorquePanel, inertia_figure, torque_figure};
+pub use figures::{
+    CurveSeries, InertiaGroup, TorquePanel, inertia_figure, thousands, torque_figure,
+};
 
 use std::path::Path;
 
