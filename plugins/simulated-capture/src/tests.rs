@@ -30,6 +30,8 @@ fn request(movement: &str) -> CaptureRequest {
             .map(String::from)
             .to_vec(),
         seed: 7,
+        file: None,
+        inspect: false,
     }
 }
 

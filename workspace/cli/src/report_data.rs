@@ -68,6 +68,7 @@ fn torque_figures(
             .filter(|(i, _)| *i != study.reference_device)
             .map(|(_, d)| d),
     );
+    let sessions = study.sessions();
     let mut figures = Vec::new();
     let mut entries = Vec::new();
     for (ei, exercise) in study.exercises.iter().enumerate() {
@@ -81,19 +82,29 @@ fn torque_figures(
         for subject in &study.subjects {
             let (mut total, mut inertial) = (Vec::new(), Vec::new());
             for device in &devices {
-                for &load in &device.loads_kg {
+                for (&load, session) in device
+                    .loads_kg
+                    .iter()
+                    .flat_map(|l| sessions.iter().map(move |s| (l, s)))
+                {
                     let c = tables
-                        .curve(&subject.params.id, &exercise.id, &device.id, load)
+                        .curve(&subject.params.id, &exercise.id, &device.id, load, session)
                         .map_err(|e| e.to_string())?;
                     if c.percent.is_empty() {
                         continue;
                     }
+                    let when = if session.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", {session}")
+                    };
                     let series = |mean: Vec<f64>, sd: Vec<f64>| CurveSeries {
-                        label: format!("{} {load} kg", device.name),
+                        label: format!("{} {load} kg{when}", device.name),
                         percent: c.percent.clone(),
                         mean,
                         sd,
-                        colour: loads.iter().position(|l| *l == load).unwrap_or(0),
+                        colour: loads.iter().position(|l| *l == load).unwrap_or(0)
+                            + loads.len() * sessions.iter().position(|x| x == session).unwrap_or(0),
                         dashed: device.id != reference.id,
                     };
                     total.push(series(c.torque_mean.clone(), c.torque_sd.clone()));
@@ -160,6 +171,7 @@ pub fn build(
                 subject: r.subject.clone(),
                 exercise,
                 device: r.device.clone(),
+                session: r.session.clone(),
                 load_kg: v[0],
                 joint: r.joint.clone(),
                 n_used: v[1] as usize,

@@ -14,6 +14,7 @@ pub mod signal;
 pub mod study;
 pub mod tables;
 pub mod trial;
+pub mod trial_table;
 
 /// The version of armbench, recorded in provenance.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

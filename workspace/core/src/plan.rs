@@ -9,6 +9,7 @@ use sha2::{Digest, Sha256};
 
 use crate::anthropometry::{self, SegmentRatios};
 use crate::protocol::{Cutoff, Problem, ProtocolError, RawProtocol, RawSegment, Sex, locate};
+use crate::trial_table;
 
 pub const PROTOCOL_VERSION: u32 = 1;
 
@@ -69,6 +70,10 @@ pub struct Trial {
     pub load_kg: f64,
     pub source_config: Value,
     pub seed: u64,
+    /// The capture file, for sources that read files.
+    pub file: Option<PathBuf>,
+    /// The session or repeat, when a condition was captured more than once; part of the trial's key.
+    pub session: Option<String>,
 }
 
 #[derive(Clone, Debug)]
@@ -95,6 +100,8 @@ pub struct Study {
     pub processing: Processing,
     pub rate_hz: f64,
     pub markers: Vec<String>,
+    /// The file label standing for a marker, where it differs.
+    pub marker_map: std::collections::BTreeMap<String, String>,
     pub source_plugin: String,
     pub trials: Vec<Trial>,
     pub plugin_dirs: Vec<PathBuf>,
@@ -109,6 +116,20 @@ impl Study {
     }
     pub fn trial_device(&self, t: &Trial) -> &Device {
         &self.devices[t.device]
+    }
+    /// The sessions the trials name, in first-seen order; one empty name when none does.
+    pub fn sessions(&self) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for t in &self.trials {
+            let s = t.session.clone().unwrap_or_default();
+            if !out.contains(&s) {
+                out.push(s);
+            }
+        }
+        if out.is_empty() {
+            out.push(String::new());
+        }
+        out
     }
 }
 
@@ -542,34 +563,193 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
         }
     }
 
-    let mut trials = Vec::new();
-    for (si, s) in subjects.iter().enumerate() {
-        for (ei, e) in exercises.iter().enumerate() {
-            for (di, d) in devices.iter().enumerate() {
-                for &load in &d.loads_kg {
-                    let id = format!("{}/{}/{}/{}", s.params.id, e.id, d.id, format_load(load));
-                    let mut config = base_config.clone();
-                    for t in &raw.source.trials {
-                        let hit = t.subject.as_ref().is_none_or(|v| *v == s.params.id)
-                            && t.exercise.as_ref().is_none_or(|v| *v == e.id)
-                            && t.device.as_ref().is_none_or(|v| *v == d.id)
-                            && t.load_kg.is_none_or(|v| v.get() == load);
-                        if hit {
-                            merge(&mut config, &t.config);
+    if raw.source.files.is_some() && raw.source.trials_table.is_some() {
+        c.fail(
+            "source.trials_table",
+            "expected either `files` (a pattern) or `trials_table`, found both",
+        );
+    }
+    let config_for = |s: &Subject, e: &Exercise, d: &Device, load: f64| {
+        let mut config = base_config.clone();
+        for t in &raw.source.trials {
+            let hit = t.subject.as_ref().is_none_or(|v| *v == s.params.id)
+                && t.exercise.as_ref().is_none_or(|v| *v == e.id)
+                && t.device.as_ref().is_none_or(|v| *v == d.id)
+                && t.load_kg.is_none_or(|v| v.get() == load);
+            if hit {
+                merge(&mut config, &t.config);
+            }
+        }
+        config
+    };
+    let mut trials: Vec<Trial> = Vec::new();
+    if let Some(table) = &raw.source.trials_table {
+        let table_path = protocol_dir.join(table);
+        match trial_table::read(&table_path) {
+            Err(message) => c.fail("source.trials_table", message),
+            Ok(rows) => {
+                for row in rows {
+                    let place = format!("{}:{}", table_path.display(), row.line);
+                    let find = |what: &str, value: &str, ids: Vec<&str>| {
+                        ids.iter().position(|i| *i == value).ok_or_else(|| {
+                            format!(
+                                "{place}: {what} `{value}` is not in the protocol; expected one of {}",
+                                ids.join(", ")
+                            )
+                        })
+                    };
+                    let found = (
+                        find(
+                            "subject",
+                            &row.subject,
+                            subjects.iter().map(|s| s.params.id.as_str()).collect(),
+                        ),
+                        find(
+                            "exercise",
+                            &row.exercise,
+                            exercises.iter().map(|e| e.id.as_str()).collect(),
+                        ),
+                        find(
+                            "device",
+                            &row.device,
+                            devices.iter().map(|d| d.id.as_str()).collect(),
+                        ),
+                    );
+                    let (si, ei, di) = match found {
+                        (Ok(si), Ok(ei), Ok(di)) => (si, ei, di),
+                        (a, b, d) => {
+                            for e in [a.err(), b.err(), d.err()].into_iter().flatten() {
+                                c.fail("source.trials_table", e);
+                            }
+                            continue;
                         }
+                    };
+                    let (s, e, d) = (&subjects[si], &exercises[ei], &devices[di]);
+                    if !d.loads_kg.contains(&row.load_kg) {
+                        c.fail(
+                            "source.trials_table",
+                            format!(
+                                "{place}: device `{}` is not run at {} kg; its loads are {:?} (add the load to `loads_kg`)",
+                                d.id, row.load_kg, d.loads_kg
+                            ),
+                        );
+                        continue;
                     }
-                    let seed = seed_for(raw.source.seed, &id);
+                    if !row.file.is_file() {
+                        c.fail(
+                            "source.trials_table",
+                            format!(
+                                "{place}: the capture file {} does not exist",
+                                row.file.display()
+                            ),
+                        );
+                    }
+                    let mut id = format!(
+                        "{}/{}/{}/{}",
+                        s.params.id,
+                        e.id,
+                        d.id,
+                        format_load(row.load_kg)
+                    );
+                    if let Some(session) = &row.session {
+                        id = format!("{id}/{session}");
+                    }
+                    if trials.iter().any(|t| t.id == id) {
+                        c.fail(
+                            "source.trials_table",
+                            format!(
+                                "{place}: trial `{id}` is listed twice; give each repeat its own `session`"
+                            ),
+                        );
+                        continue;
+                    }
                     trials.push(Trial {
+                        seed: seed_for(raw.source.seed, &id),
                         id,
                         subject: si,
                         exercise: ei,
                         device: di,
-                        load_kg: load,
-                        source_config: config,
-                        seed,
+                        load_kg: row.load_kg,
+                        source_config: config_for(s, e, d, row.load_kg),
+                        file: Some(row.file),
+                        session: row.session,
                     });
                 }
             }
+        }
+    } else {
+        let mut missing = Vec::new();
+        for (si, s) in subjects.iter().enumerate() {
+            for (ei, e) in exercises.iter().enumerate() {
+                for (di, d) in devices.iter().enumerate() {
+                    for &load in &d.loads_kg {
+                        let id = format!("{}/{}/{}/{}", s.params.id, e.id, d.id, format_load(load));
+                        let file = match &raw.source.files {
+                            None => None,
+                            Some(pattern) => {
+                                match trial_table::fill(
+                                    pattern,
+                                    &s.params.id,
+                                    &e.id,
+                                    &d.id,
+                                    &load.to_string(),
+                                ) {
+                                    Ok(name) => {
+                                        let path = protocol_dir.join(name);
+                                        if !path.is_file() {
+                                            missing.push(path.display().to_string());
+                                        }
+                                        Some(path)
+                                    }
+                                    Err(message) => {
+                                        c.fail("source.files", message);
+                                        None
+                                    }
+                                }
+                            }
+                        };
+                        trials.push(Trial {
+                            seed: seed_for(raw.source.seed, &id),
+                            id,
+                            subject: si,
+                            exercise: ei,
+                            device: di,
+                            load_kg: load,
+                            source_config: config_for(s, e, d, load),
+                            file,
+                            session: None,
+                        });
+                    }
+                }
+            }
+        }
+        if !missing.is_empty() {
+            let shown: Vec<&str> = missing.iter().take(5).map(String::as_str).collect();
+            c.fail(
+                "source.files",
+                format!(
+                    "{} of {} capture files do not exist: {}{}",
+                    missing.len(),
+                    trials.len(),
+                    shown.join(", "),
+                    if missing.len() > shown.len() {
+                        ", …"
+                    } else {
+                        ""
+                    }
+                ),
+            );
+        }
+    }
+    for canonical in raw.capture.marker_map.keys() {
+        if !raw.capture.markers.contains(canonical) {
+            c.fail(
+                format!("capture.marker_map.{canonical}"),
+                format!(
+                    "expected one of the markers ({}), found `{canonical}`",
+                    raw.capture.markers.join(", ")
+                ),
+            );
         }
     }
 
@@ -641,6 +821,7 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
             gravity: raw.processing.gravity.get(),
         },
         rate_hz: rate,
+        marker_map: raw.capture.marker_map,
         markers: raw.capture.markers,
         source_plugin: raw.source.plugin,
         trials,

@@ -25,6 +25,7 @@ struct Keys {
     exercise: Vec<String>,
     device: Vec<String>,
     load_kg: Vec<f64>,
+    session: Vec<String>,
 }
 
 impl Keys {
@@ -34,6 +35,7 @@ impl Keys {
             exercise: Vec::new(),
             device: Vec::new(),
             load_kg: Vec::new(),
+            session: Vec::new(),
         }
     }
     fn extend(&mut self, study: &Study, outcome: &TrialOutcome, n: usize) {
@@ -45,6 +47,10 @@ impl Keys {
             .extend(std::iter::repeat_n(exercise.clone(), n));
         self.device.extend(std::iter::repeat_n(device.clone(), n));
         self.load_kg.extend(std::iter::repeat_n(t.load_kg, n));
+        self.session.extend(std::iter::repeat_n(
+            t.session.clone().unwrap_or_default(),
+            n,
+        ));
     }
     fn columns(self) -> Vec<Column> {
         vec![
@@ -52,11 +58,13 @@ impl Keys {
             Column::new("exercise".into(), self.exercise),
             Column::new("device".into(), self.device),
             Column::new("load_kg".into(), self.load_kg),
+            Column::new("session".into(), self.session),
         ]
     }
 }
 
-const KEYS: [&str; 4] = ["subject", "exercise", "device", "load_kg"];
+/// A condition's key; `session` is empty unless the protocol's trials table names sessions or repeats.
+const KEYS: [&str; 5] = ["subject", "exercise", "device", "load_kg", "session"];
 
 fn frame(columns: Vec<Column>) -> PolarsResult<DataFrame> {
     DataFrame::new_infer_height(columns)
@@ -299,6 +307,7 @@ pub fn build(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<StudyTabl
 /// mean curves, which are what Fig. 6 draws.
 fn comparison_table(study: &Study, tables: &StudyTables) -> PolarsResult<DataFrame> {
     let reference = &study.devices[study.reference_device];
+    let sessions = study.sessions();
     let mut keys = Keys::new();
     let mut reference_id = Vec::new();
     let mut values: [Vec<f64>; 9] = Default::default();
@@ -309,18 +318,21 @@ fn comparison_table(study: &Study, tables: &StudyTables) -> PolarsResult<DataFra
                 if di == study.reference_device {
                     continue;
                 }
-                for &load in device
+                for (&load, session) in device
                     .loads_kg
                     .iter()
                     .filter(|l| reference.loads_kg.contains(l))
+                    .flat_map(|l| sessions.iter().map(move |s| (l, s)))
                 {
-                    let a = tables.curve(sid, &exercise.id, &reference.id, load)?;
-                    let b = tables.curve(sid, &exercise.id, &device.id, load)?;
+                    let a = tables.curve(sid, &exercise.id, &reference.id, load, session)?;
+                    let b = tables.curve(sid, &exercise.id, &device.id, load, session)?;
                     if a.percent.is_empty() || b.percent.is_empty() {
                         continue;
                     }
-                    let peak_a = tables.summary_value(sid, &exercise.id, &reference.id, load)?;
-                    let peak_b = tables.summary_value(sid, &exercise.id, &device.id, load)?;
+                    let peak_a =
+                        tables.summary_value(sid, &exercise.id, &reference.id, load, session)?;
+                    let peak_b =
+                        tables.summary_value(sid, &exercise.id, &device.id, load, session)?;
                     let row = [
                         peak_a,
                         peak_b,
@@ -339,6 +351,7 @@ fn comparison_table(study: &Study, tables: &StudyTables) -> PolarsResult<DataFra
                     keys.exercise.push(exercise.id.clone());
                     keys.device.push(device.id.clone());
                     keys.load_kg.push(load);
+                    keys.session.push(session.clone());
                     reference_id.push(reference.id.clone());
                 }
             }
@@ -402,11 +415,12 @@ impl StudyTables {
                 .map(|v| v.unwrap_or(f64::NAN))
                 .collect())
         };
-        let (subject, exercise, device, joint) = (
+        let (subject, exercise, device, joint, session) = (
             text("subject")?,
             text("exercise")?,
             text("device")?,
             text("joint")?,
+            text("session")?,
         );
         let cols: Vec<Vec<f64>> = [
             "load_kg",
@@ -433,6 +447,7 @@ impl StudyTables {
                 exercise: exercise[i].clone(),
                 device: device[i].clone(),
                 joint: joint[i].clone(),
+                session: session[i].clone(),
                 values: std::array::from_fn(|k| cols[k][i]),
             })
             .collect())
@@ -446,6 +461,7 @@ impl StudyTables {
         exercise: &str,
         device: &str,
         load_kg: f64,
+        session: &str,
     ) -> PolarsResult<f64> {
         let df = self
             .summary
@@ -456,7 +472,8 @@ impl StudyTables {
                     .eq(lit(subject))
                     .and(col("exercise").eq(lit(exercise)))
                     .and(col("device").eq(lit(device)))
-                    .and(col("load_kg").eq(lit(load_kg))),
+                    .and(col("load_kg").eq(lit(load_kg)))
+                    .and(col("session").eq(lit(session))),
             )
             .select([col("peak_torque_nm_mean")])
             .collect()?;
@@ -515,6 +532,7 @@ impl StudyTables {
         exercise: &str,
         device: &str,
         load_kg: f64,
+        session: &str,
     ) -> PolarsResult<Curve> {
         let df = self
             .curves
@@ -525,7 +543,8 @@ impl StudyTables {
                     .eq(lit(subject))
                     .and(col("exercise").eq(lit(exercise)))
                     .and(col("device").eq(lit(device)))
-                    .and(col("load_kg").eq(lit(load_kg))),
+                    .and(col("load_kg").eq(lit(load_kg)))
+                    .and(col("session").eq(lit(session))),
             )
             .collect()?;
         let get = |n: &str| -> PolarsResult<Vec<f64>> {
@@ -556,6 +575,8 @@ pub struct SummaryRow {
     pub exercise: String,
     pub device: String,
     pub joint: String,
+    /// Empty unless the study names sessions.
+    pub session: String,
     pub values: [f64; 14],
 }
 

@@ -193,6 +193,8 @@ pub fn run(
         rate_hz: rate,
         markers: study.markers.clone(),
         seed: trial.seed,
+        file: trial.file.as_ref().map(|f| f.display().to_string()),
+        inspect: false,
     };
     let captured = source
         .call(&capture, &Table::new())
@@ -222,16 +224,29 @@ pub fn run(
     let mut markers = Table::new().with_meta(serde_json::json!({ "rate_hz": rate, "units": "m" }));
     let mut gap_report = GapReport::default();
     for name in &study.markers {
+        let label = study.marker_map.get(name).unwrap_or(name);
+        let Some(stem) = marker_stem(&captured, label) else {
+            let what = if label == name {
+                format!("marker `{name}`")
+            } else {
+                format!("marker `{name}` (file label `{label}`, from capture.marker_map)")
+            };
+            return Err(data(
+                trial,
+                format!(
+                    "{what} is missing from the capture; it has {}. Map it under capture.marker_map",
+                    labels_in(&captured)
+                ),
+            ));
+        };
         for axis in ["x", "y", "z"] {
             let column = format!("{name}.{axis}");
             let mut values = captured
-                .get(&column)
+                .get(&format!("{stem}.{axis}"))
                 .ok_or_else(|| {
                     data(
                         trial,
-                        format!(
-                            "marker `{name}` is missing from the capture (no `{column}` column)"
-                        ),
+                        format!("marker `{label}` has no `{stem}.{axis}` column in the capture"),
                     )
                 })?
                 .to_vec();
@@ -492,6 +507,38 @@ pub fn run(
         recovery_error,
         warnings,
     })
+}
+
+/// The column stem of a marker label: the label itself, or the one prefixed column `Subject:label` when the source
+/// kept the subject prefix.
+fn marker_stem(captured: &Table, label: &str) -> Option<String> {
+    if captured.get(&format!("{label}.x")).is_some() {
+        return Some(label.to_string());
+    }
+    let suffix = format!(":{label}.x");
+    let mut hits = captured
+        .columns
+        .iter()
+        .filter(|(n, _)| n.ends_with(&suffix) && !n.contains('/'));
+    match (hits.next(), hits.next()) {
+        (Some((n, _)), None) => Some(n[..n.len() - 2].to_string()),
+        _ => None,
+    }
+}
+
+/// The marker labels a capture holds, for a message.
+fn labels_in(captured: &Table) -> String {
+    let labels: Vec<&str> = captured
+        .columns
+        .iter()
+        .filter_map(|(n, _)| n.strip_suffix(".x"))
+        .filter(|n| !n.contains('/') && !n.starts_with("truth"))
+        .collect();
+    if labels.is_empty() {
+        "no marker columns".into()
+    } else {
+        format!("{} markers: {}", labels.len(), labels.join(", "))
+    }
 }
 
 /// θ and its first two derivatives for both coordinates.

@@ -54,6 +54,37 @@ pub struct CaptureRequest {
     pub markers: Vec<String>,
     /// Reproducible per-trial seed derived by the host from the protocol's seed and the trial id.
     pub seed: u64,
+    /// The capture file of this trial, for sources that read files; simulated sources ignore it.
+    #[serde(default)]
+    pub file: Option<String>,
+    /// When true the host only wants to know what the file holds (`armbench inspect`): the reply's `meta` must
+    /// describe it (see [`source_meta`]); columns may be left out.
+    #[serde(default)]
+    pub inspect: bool,
+}
+
+/// What a file-reading source plugin puts in its reply's `meta`, beside the columns.
+///
+/// Columns: `LABEL.x`, `LABEL.y`, `LABEL.z` in **metres** for every trajectory (marker) label, NaN for a gap.
+/// `LABEL` is the label without its `Subject:` prefix when the file holds one subject; with several subjects the
+/// prefixed form is used. Other sections are reachable as `SECTION/LABEL.COMPONENT` columns in their own units
+/// (e.g. `Model Outputs/RShoulderAngles.X`, `Devices/Force Plate 1.Fx`), resampled to nothing: they keep their
+/// own rate, given in the section's description.
+pub mod source_meta {
+    /// Trajectory rate, Hz (f64).
+    pub const RATE_HZ: &str = "rate_hz";
+    /// Always `"m"` for the trajectory columns.
+    pub const UNITS: &str = "units";
+    /// Frame number of the first row (a cropped trial starts above 1).
+    pub const FIRST_FRAME: &str = "first_frame";
+    /// Every trajectory label as written in the file, prefix included.
+    pub const LABELS: &str = "labels";
+    /// One object per section: `name`, `rate_hz`, `frames` (rows), `first_frame`, `empty_cells`, and `labels`:
+    /// `[{label, kind, units, gaps}]`, `kind` one of `marker`, `model_output`, `device`, `other`; `gaps` the
+    /// samples missing (a sample is missing when any of its components is empty).
+    pub const SECTIONS: &str = "sections";
+    /// Things the reader tolerated (a malformed parameter skipped, a header count overridden), as sentences.
+    pub const WARNINGS: &str = "warnings";
 }
 
 /// Asks an exercise plugin for the generalized coordinates. The input table holds `LABEL.x|y|z` in metres.

@@ -125,6 +125,8 @@ pub struct SummaryEntry {
     pub subject: String,
     pub exercise: String,
     pub device: String,
+    /// Empty unless the study names sessions.
+    pub session: String,
     pub load_kg: f64,
     pub joint: String,
     pub n_used: usize,

@@ -217,8 +217,13 @@ impl Default for RawFilter {
 #[serde(deny_unknown_fields)]
 pub struct RawCapture {
     pub rate_hz: Positive,
-    /// Marker labels, without subject prefix.
+    /// The anatomical markers the exercise plugin needs, by the names it knows (the paper's: C7, CLAV, RSHO, RLEL,
+    /// RMEL, RMWR, RLWR, RFIN).
     pub markers: Vec<String>,
+    /// Which file label stands for each of `markers`, when the lab named it otherwise, e.g. `RLEL: RELB` and
+    /// `RMEL: RELB` for Plug-in Gait's single elbow marker. Labels match with or without their `Subject:` prefix.
+    #[serde(default)]
+    pub marker_map: std::collections::BTreeMap<String, String>,
 }
 
 #[derive(Clone, Debug, Deserialize, JsonSchema)]
@@ -235,6 +240,14 @@ pub struct RawSource {
     /// Per-trial additions to `config`: every trial the fields given match gets the config merged in.
     #[serde(default)]
     pub trials: Vec<RawTrialSource>,
+    /// Capture files by condition, relative to this file: a pattern with `{subject}`, `{exercise}`, `{device}` and
+    /// `{load}` (kg, as in `loads_kg`), e.g. `data/{subject}/{exercise}-{device}-{load}kg.csv`.
+    #[serde(default)]
+    pub files: Option<String>,
+    /// A CSV table of the trials, relative to this file, with the columns `file`, `subject`, `exercise`,
+    /// `device`, `load_kg` and optionally `session` (or `repeat`): one row per captured trial.
+    #[serde(default)]
+    pub trials_table: Option<String>,
 }
 
 #[derive(Clone, Debug, Deserialize, JsonSchema)]
