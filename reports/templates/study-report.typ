@@ -115,7 +115,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
     columns: 11,
     align: (left, left, left, right, left, right, right, right, right, right, right),
     table.header[Subject][Exercise][Device][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
-    ..data.summary.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
+    ..data.summary.map(r => (if r.session == "" { r.subject } else [#r.subject, #r.session], r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
   ),
   caption: [Per-condition statistics over the used reps (mean ± SD). Torques are those of the driven joint. The inertial share is the peak inertial torque over the peak total torque.],
 )
