@@ -193,6 +193,70 @@ pub fn design(
     Ok(())
 }
 
+pub fn inspect(
+    file: &Path,
+    plugin: Option<&str>,
+    plugin_dirs: &[PathBuf],
+    format: design_output::Format,
+) -> Result<(), ExitCode> {
+    use armbench_core::inspect;
+    let Some(name) = plugin.or_else(|| inspect::plugin_for(file)) else {
+        diagnostics::plain(format!(
+            "{}: no reader for this extension; name one with --plugin (e.g. vicon-csv, c3d)",
+            file.display()
+        ));
+        return Err(ExitCode::from(BAD_INPUT));
+    };
+    if !file.is_file() {
+        diagnostics::plain(format!("{}: no such file", file.display()));
+        return Err(ExitCode::from(BAD_INPUT));
+    }
+    let registry = Registry::discover(&search_path(plugin_dirs));
+    let source = registry
+        .get(armbench_plugin_api::PluginKind::Source, name)
+        .map_err(|e| {
+            diagnostics::plain(e);
+            ExitCode::from(BAD_INPUT)
+        })?;
+    let meta = inspect::inspect(source, file).map_err(|e| {
+        diagnostics::plain(e);
+        ExitCode::from(BAD_INPUT)
+    })?;
+    match format {
+        design_output::Format::Json => match serde_json::to_string_pretty(&meta) {
+            Ok(json) => println!("{json}"),
+            Err(e) => {
+                diagnostics::plain(format!("cannot encode the description as JSON: {e}"));
+                return Err(ExitCode::from(FAILED));
+            }
+        },
+        _ => print!("{}", crate::inspect_output::text(&meta)),
+    }
+    Ok(())
+}
+
+pub fn simulate(protocol: &Path, out: &Path, plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
+    let (study, text) = load(protocol)?;
+    let registry = registry(&study, plugin_dirs);
+    let plugins = prepare(&study, &text, &registry)?;
+    let failed = |what: &str, e: &dyn std::fmt::Display| {
+        diagnostics::plain(format!("{what}: {e}"));
+        ExitCode::from(FAILED)
+    };
+    let staged = Staged::new(out).map_err(|e| failed("preparing the output folder", &e))?;
+    let n = armbench_core::simulate::write(&study, &plugins, staged.dir())
+        .map_err(|e| failed("simulating the capture", &e))?;
+    let written = staged
+        .commit()
+        .map_err(|e| failed("finishing the output folder", &e))?;
+    println!(
+        "{n} trials written as Nexus CSV with {}: run them with `source: {{ plugin: vicon-csv, trials_table: {} }}`",
+        written.join("trials.csv").display(),
+        written.join("trials.csv").display()
+    );
+    Ok(())
+}
+
 pub fn schema() -> Result<(), ExitCode> {
     let schema = schemars::schema_for!(RawProtocol);
     match serde_json::to_string_pretty(&schema) {

@@ -4,6 +4,7 @@ mod commands;
 mod date;
 mod design_output;
 mod diagnostics;
+mod inspect_output;
 mod report_data;
 mod report_design;
 mod scaffold;
@@ -57,6 +58,27 @@ enum Command {
         #[arg(long, value_enum)]
         table: Option<design_output::Which>,
     },
+    /// What a source plugin reads from a capture file: sections, rates, labels (marker or model output), frames,
+    /// units and gaps per label.
+    Inspect {
+        file: PathBuf,
+        /// The source plugin to read it with (default: `vicon-csv` for .csv, `c3d` for .c3d).
+        #[arg(long)]
+        plugin: Option<String>,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value = "text")]
+        format: design_output::Format,
+    },
+    /// Write the simulated capture of every trial as Nexus CSV files, with a trials table, for a dry run that
+    /// other tools can open and `vicon-csv` can read back.
+    Simulate {
+        protocol: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+    },
     /// Print the JSON Schema of the protocol format.
     Schema,
     /// List the plugins found: kind, name, version, ABI and file.
@@ -106,6 +128,17 @@ fn main() -> ExitCode {
             format,
             table,
         } => commands::design(&protocol, &plugin_dirs, format, table),
+        Command::Inspect {
+            file,
+            plugin,
+            plugin_dirs,
+            format,
+        } => commands::inspect(&file, plugin.as_deref(), &plugin_dirs, format),
+        Command::Simulate {
+            protocol,
+            out,
+            plugin_dirs,
+        } => commands::simulate(&protocol, &out, &plugin_dirs),
         Command::Schema => commands::schema(),
         Command::Plugins { plugin_dirs } => commands::plugins(&plugin_dirs),
         Command::Plugin(PluginCommand::New { name, kind, dir }) => {

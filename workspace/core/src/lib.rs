@@ -5,12 +5,15 @@
 pub mod anthropometry;
 pub mod comparison;
 pub mod design;
+pub mod inspect;
+pub mod nexus_csv;
 pub mod output;
 pub mod plan;
 pub mod plugins;
 pub mod protocol;
 pub mod reps;
 pub mod signal;
+pub mod simulate;
 pub mod study;
 pub mod tables;
 pub mod trial;

@@ -161,6 +161,37 @@ fn max_abs_signed(values: impl Iterator<Item = f64>) -> f64 {
     )
 }
 
+/// Asks the source plugin for one trial's capture, as it gives it: markers by their file labels, in metres.
+pub fn capture(study: &Study, index: usize, plugin: &LoadedPlugin) -> Result<Table, TrialError> {
+    let trial = &study.trials[index];
+    let subject = &study.trial_subject(trial).params;
+    let exercise = study.trial_exercise(trial);
+    let device = study.trial_device(trial);
+    let mut source = plugin
+        .instantiate(&trial.source_config)
+        .map_err(plugin_error(trial))?;
+    let request = CaptureRequest {
+        trial_id: trial.id.clone(),
+        subject: subject.clone(),
+        exercise_id: exercise.id.clone(),
+        movement: exercise.movement.clone(),
+        device_id: device.id.clone(),
+        load_kg: trial.load_kg,
+        range_deg: exercise.range_deg,
+        lift_s: exercise.lift_s,
+        lower_s: exercise.lower_s,
+        repetitions: study.performed,
+        rate_hz: study.rate_hz,
+        markers: study.markers.clone(),
+        seed: trial.seed,
+        file: trial.file.as_ref().map(|f| f.display().to_string()),
+        inspect: false,
+    };
+    source
+        .call(&request, &Table::new())
+        .map_err(plugin_error(trial))
+}
+
 /// Runs `study.trials[index]`.
 pub fn run(
     study: &Study,
@@ -175,30 +206,7 @@ pub fn run(
     let mut warnings = Vec::new();
 
     // Source.
-    let mut source = plugins
-        .source
-        .instantiate(&trial.source_config)
-        .map_err(plugin_error(trial))?;
-    let capture = CaptureRequest {
-        trial_id: trial.id.clone(),
-        subject: subject.clone(),
-        exercise_id: exercise.id.clone(),
-        movement: exercise.movement.clone(),
-        device_id: device.id.clone(),
-        load_kg: trial.load_kg,
-        range_deg: exercise.range_deg,
-        lift_s: exercise.lift_s,
-        lower_s: exercise.lower_s,
-        repetitions: study.performed,
-        rate_hz: rate,
-        markers: study.markers.clone(),
-        seed: trial.seed,
-        file: trial.file.as_ref().map(|f| f.display().to_string()),
-        inspect: false,
-    };
-    let captured = source
-        .call(&capture, &Table::new())
-        .map_err(plugin_error(trial))?;
+    let captured = capture(study, index, plugins.source)?;
     let frames = captured
         .rows()
         .map_err(|m| output(trial, plugins.source, m))?;
