@@ -91,11 +91,47 @@ fn default_out(study: &Study) -> PathBuf {
         .unwrap_or_else(|| Path::new("reports").join("out").join(&study.id))
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Export {
+    Opensim,
+}
+
+/// One `.mot` and one `.sto` per trial under `opensim/`, named by the trial id with `/` as `_`.
+fn export_opensim(
+    study: &Study,
+    outcomes: &[armbench_core::trial::TrialOutcome],
+    dir: &Path,
+) -> Result<(), String> {
+    use std::io::Write;
+    let dir = dir.join("opensim");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for o in outcomes {
+        let Some(series) = &o.series else { continue };
+        let name = study.trials[o.trial].id.replace('/', "_");
+        for (ext, write) in [
+            (
+                "mot",
+                armbench_core::opensim::write_mot as fn(&mut _, &str, &_) -> _,
+            ),
+            ("sto", armbench_core::opensim::write_sto),
+        ] {
+            let path = dir.join(format!("{name}.{ext}"));
+            let fail = |e: std::io::Error| format!("{}: {e}", path.display());
+            let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
+            write(&mut out, &name, series)
+                .and_then(|()| out.flush())
+                .map_err(fail)?;
+        }
+    }
+    Ok(())
+}
+
 pub fn run(
     protocol: &Path,
     out: Option<PathBuf>,
     plugin_dirs: &[PathBuf],
     jobs: Option<usize>,
+    export: &[Export],
 ) -> Result<(), ExitCode> {
     let started = Instant::now();
     let (study, text) = load(protocol)?;
@@ -110,7 +146,12 @@ pub fn run(
             ExitCode::from(FAILED)
         })?;
     let outcomes = pool
-        .install(|| study::run(&study, &plugins, &|_| {}))
+        .install(|| {
+            let options = armbench_core::trial::RunOptions {
+                keep_series: export.contains(&Export::Opensim),
+            };
+            study::run(&study, &plugins, options, &|_| {})
+        })
         .map_err(|e| {
             diagnostics::plain(&e);
             ExitCode::from(FAILED)
@@ -129,6 +170,10 @@ pub fn run(
     tables
         .write(&table_dir)
         .map_err(|e| failed("writing the tables", &e))?;
+    if export.contains(&Export::Opensim) {
+        export_opensim(&study, &outcomes, staged.dir())
+            .map_err(|e| failed("exporting for OpenSim", &e))?;
+    }
     let design = armbench_core::design::analyse(&study, &plugins)
         .map_err(|e| failed("the design analysis", &e))?;
     let (data, figures) = report_data::build(&study, &plugins, &outcomes, &tables, &design)

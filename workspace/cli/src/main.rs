@@ -39,6 +39,9 @@ enum Command {
         /// Trials run at once (default: the number of cores).
         #[arg(long)]
         jobs: Option<usize>,
+        /// Also write each trial for another tool: `opensim` writes its angles as .mot and torques as .sto.
+        #[arg(long, value_enum)]
+        export: Vec<commands::Export>,
     },
     /// Validate a protocol completely: fields, references, values and plugins, without running it.
     Check {
@@ -117,7 +120,8 @@ fn main() -> ExitCode {
             out,
             plugin_dirs,
             jobs,
-        } => commands::run(&protocol, out, &plugin_dirs, jobs),
+            export,
+        } => commands::run(&protocol, out, &plugin_dirs, jobs, &export),
         Command::Check {
             protocol,
             plugin_dirs,

@@ -7,6 +7,7 @@ pub mod comparison;
 pub mod design;
 pub mod inspect;
 pub mod nexus_csv;
+pub mod opensim;
 pub mod output;
 pub mod plan;
 pub mod plugins;

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 
 use crate::plan::Study;
 use crate::plugins::Registry;
-use crate::trial::{self, TrialError, TrialOutcome, TrialPlugins};
+use crate::trial::{self, RunOptions, TrialError, TrialOutcome, TrialPlugins};
 
 /// Everything the plugins named by a study resolve to.
 pub struct StudyPlugins<'r> {
@@ -94,6 +94,7 @@ impl<'r> StudyPlugins<'r> {
 pub fn run(
     study: &Study,
     plugins: &StudyPlugins,
+    options: RunOptions,
     on_done: &(dyn Fn(&str) + Sync),
 ) -> Result<Vec<TrialOutcome>, TrialError> {
     study
@@ -106,7 +107,7 @@ pub fn run(
                 exercise: plugins.exercises[t.exercise],
                 model: plugins.models[t.device],
             };
-            let outcome = trial::run(study, index, &p);
+            let outcome = trial::run(study, index, &p, options);
             on_done(&t.id);
             outcome
         })

@@ -78,6 +78,23 @@ pub struct RepRecord {
     pub inertia_device: f64,
 }
 
+/// A whole trial's coordinates and torques, frame by frame, for export (kept only when asked: a study of many
+/// trials should not hold every sample).
+#[derive(Clone, Debug, Default)]
+pub struct TrialSeries {
+    pub time_s: Vec<f64>,
+    /// θ_u, θ̇_u, θ̈_u, θ_f, θ̇_f, θ̈_f.
+    pub kinematics: [Vec<f64>; 6],
+    /// In the order of `torque_columns::ALL`.
+    pub torques: [Vec<f64>; 10],
+}
+
+/// What a run keeps beyond the statistics.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RunOptions {
+    pub keep_series: bool,
+}
+
 #[derive(Clone, Debug)]
 pub struct TrialOutcome {
     pub trial: usize,
@@ -92,6 +109,7 @@ pub struct TrialOutcome {
     /// RMS of (recovered − noise-free) driven torque over the used reps, as a fraction of the noise-free peak.
     pub recovery_error: Option<f64>,
     pub warnings: Vec<String>,
+    pub series: Option<TrialSeries>,
 }
 
 fn data(trial: &Trial, message: impl Into<String>) -> TrialError {
@@ -197,6 +215,7 @@ pub fn run(
     study: &Study,
     index: usize,
     plugins: &TrialPlugins,
+    options: RunOptions,
 ) -> Result<TrialOutcome, TrialError> {
     let trial = &study.trials[index];
     let subject = &study.trial_subject(trial).params;
@@ -503,7 +522,13 @@ pub fn run(
             gap_report.left_runs, gap_report.left_samples, study.validity.max_gap_s
         ));
     }
+    let series = options.keep_series.then(|| TrialSeries {
+        time_s: (0..frames).map(|i| i as f64 / rate).collect(),
+        kinematics: kinematics.clone(),
+        torques: std::array::from_fn(|k| tau[k].to_vec()),
+    });
     Ok(TrialOutcome {
+        series,
         trial: index,
         frames,
         cutoff_hz,
