@@ -252,8 +252,10 @@ fn break_even(points: &[(f64, f64)], target: f64) -> Option<f64> {
     let (first, last) = (points.first()?, points.last()?);
     let slope = if last.0 > first.0 {
         (last.1 - first.1) / (last.0 - first.0)
-    } else {
+    } else if first.0 > 0.0 {
         first.1 / first.0
+    } else {
+        return None;
     };
     let intercept = first.1 - slope * first.0;
     (slope > 0.0).then(|| (target - intercept) / slope)

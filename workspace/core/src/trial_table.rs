@@ -100,11 +100,14 @@ pub fn read(path: &Path) -> Result<Vec<TableRow>, String> {
         let load_kg = c[load]
             .parse::<f64>()
             .ok()
-            .filter(|v| v.is_finite() && *v > 0.0)
+            .filter(|v| v.is_finite() && *v >= 0.0)
             .ok_or_else(|| {
                 at(
                     line,
-                    format!("load_kg: expected a positive number, found `{}`", c[load]),
+                    format!(
+                        "load_kg: expected a number of kg, 0 or more, found `{}`",
+                        c[load]
+                    ),
                 )
             })?;
         for (name, i) in [
@@ -206,7 +209,7 @@ mod tests {
         .expect("write");
         let e = read(&path).expect_err("bad load");
         assert!(
-            e.ends_with("trials.csv:2: load_kg: expected a positive number, found `heavy`"),
+            e.ends_with("trials.csv:2: load_kg: expected a number of kg, 0 or more, found `heavy`"),
             "{e}"
         );
         std::fs::write(&path, "file,subject,exercise\n").expect("write");

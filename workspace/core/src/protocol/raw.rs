@@ -16,8 +16,8 @@ pub struct RawProtocol {
     pub subjects: Vec<RawSubject>,
     pub exercises: Vec<RawExercise>,
     pub devices: Vec<RawDevice>,
-    /// Resistance levels, kg: every device is run at each, unless it lists its own.
-    pub loads_kg: Vec<Positive>,
+    /// Resistance levels, kg: every device is run at each, unless it lists its own. 0 means nothing is held.
+    pub loads_kg: Vec<NonNegative>,
     pub repetitions: RawRepetitions,
     #[serde(default)]
     pub validity: RawValidity,
@@ -122,7 +122,7 @@ pub struct RawDevice {
     pub config: Option<serde_json::Value>,
     /// Resistance levels for this device, kg; defaults to the study's `loads_kg`.
     #[serde(default)]
-    pub loads_kg: Option<Vec<Positive>>,
+    pub loads_kg: Option<Vec<NonNegative>>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, JsonSchema, PartialEq, Eq)]
@@ -260,7 +260,7 @@ pub struct RawTrialSource {
     #[serde(default)]
     pub device: Option<String>,
     #[serde(default)]
-    pub load_kg: Option<Positive>,
+    pub load_kg: Option<NonNegative>,
     #[schemars(with = "serde_json::Map<String, serde_json::Value>")]
     pub config: serde_json::Value,
 }
