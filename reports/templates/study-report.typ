@@ -107,7 +107,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 = Results
 #for f in data.figures.filter(f => f.section == "results") {
-  figure(image(f.file, width: 100%), caption: f.caption)
+  figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
 }
 
 #figure(
@@ -124,6 +124,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 ]
 
 
+#if data.comparison.rows.len() > 0 [
 == #data.comparison.reference vs the other devices
 #figure(
   table(
@@ -138,13 +139,15 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 #for f in data.comparison.findings [- #f
 ]
 
+]
+
 *Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
 
 = Design analysis
 The paper's aim is a device that replaces free weights with less inertial load. This section asks the model plugins, for static postures across each exercise's range, how much inertia each device adds about the driven joint and which settings make it emulate each load. Nothing here is typed in: the numbers come from the same models as the torques above.
 
 #for f in data.figures.filter(f => f.section == "design") {
-  figure(image(f.file, width: 100%), caption: f.caption)
+  figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
 }
 
 #figure(
@@ -160,6 +163,7 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 #for f in data.design.inertia_findings [- #f
 ]
 
+#if data.design.constraints.len() > 0 [
 #figure(
   table(
     columns: 8,
@@ -169,7 +173,9 @@ The paper's aim is a device that replaces free weights with less inertial load. 
   ),
   caption: [The inertia constraint of the paper's Sec. 3, corrected to centroidal inertias plus their parallel-axis terms (the printed form counts the parallel-axis part twice): a device set to a load should add less inertia than a #lower(data.design.reference) of that mass.],
 )
+]
 
+#if data.design.settings.len() > 0 [
 #figure(
   table(
     columns: 10,
@@ -179,6 +185,7 @@ The paper's aim is a device that replaces free weights with less inertial load. 
   ),
   caption: [Device settings. _Protocol_: the settings the study used (for the bundled study, the paper's Table 3). _Model fit_: the setting whose static driven-joint torque best matches, in least squares over the exercise's range, that of a #lower(data.design.reference) of the load at the hand, with the device's own weight counted. The RMS columns give the static torque error over the range at each. A fit outside the hardware's range is reported, never clamped.],
 )
+]
 
 #for f in data.design.setting_findings [- #f
 ]
@@ -195,7 +202,7 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 )
 ]
 
-Where the protocol's settings come from a publication, as the bundled study's come from the paper's Table 3, the lines above test them against the model. The paper's Table 3 cannot be derived from its own data: a column whose slope matches the model's still needs an offset that the paper does not explain, and a column whose slope differs acts as if its spring had another stiffness than the one the paper gives. The model's settings are therefore shown beside the protocol's, not fitted to reproduce them.
+#if data.design.settings.len() > 0 [Where the protocol's settings come from a publication, as the bundled study's come from the paper's Table 3, the lines above test them against the model. The paper's Table 3 cannot be derived from its own data: a column whose slope matches the model's still needs an offset that the paper does not explain, and a column whose slope differs acts as if its spring had another stiffness than the one the paper gives. The model's settings are therefore shown beside the protocol's, not fitted to reproduce them.]
 
 = Repetition selection
 #figure(

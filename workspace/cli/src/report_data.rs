@@ -131,18 +131,26 @@ fn torque_figures(
         totals.extend(inertials);
         let name = format!("fig6-torque-{}", exercise.id);
         let svg = torque_figure(&totals, columns).map_err(|e| format!("figure {name}: {e}"))?;
-        entries.push(FigureEntry {
-            section: "results".into(),
-            file: format!("figures/{name}.svg"),
-            caption: format!(
-                "{}: {joint} torque over the repetition (top) and its inertial part (bottom), mean ± SD of the used reps; {} solid, {} dashed; colour per load (the paper's Fig. 6).",
-                exercise.name,
+        let styles = if devices.len() > 1 {
+            format!(
+                "; {} solid, {} dashed; colour per load",
                 reference.name,
                 devices[1..]
                     .iter()
                     .map(|d| d.name.as_str())
                     .collect::<Vec<_>>()
                     .join(", ")
+            )
+        } else {
+            String::new()
+        };
+        entries.push(FigureEntry {
+            section: "results".into(),
+            file: format!("figures/{name}.svg"),
+            width_pct: (50 * columns as u32).clamp(50, 100),
+            caption: format!(
+                "{}: {joint} torque over the repetition (top) and its inertial part (bottom), mean ± SD of the used reps{styles} (the paper's Fig. 6).",
+                exercise.name,
             ),
         });
         figures.push((name, svg));
@@ -375,6 +383,7 @@ pub fn build(
     let (name, svg) = crate::report_design::inertia_figure(study, design)?;
     data.figures.push(FigureEntry {
         section: "design".into(),
+        width_pct: 100,
         file: format!("figures/{name}.svg"),
         caption: format!(
             "Mass moment of inertia about the driven joint added by each device and by dumbbells of {} kg held at the hand, computed by the model plugins (the paper's Fig. 7).",

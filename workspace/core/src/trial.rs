@@ -226,9 +226,12 @@ pub fn run(
 
     // Source.
     let captured = capture(study, index, plugins.source)?;
+    // Other sections (force plates, model outputs) keep their own rates and lengths; the markers set the frames.
     let frames = captured
-        .rows()
-        .map_err(|m| output(trial, plugins.source, m))?;
+        .columns
+        .iter()
+        .find(|(n, _)| n.ends_with(".x") && !n.contains('/'))
+        .map_or(0, |(_, v)| v.len());
     if frames < 10 {
         return Err(data(
             trial,
@@ -277,6 +280,16 @@ pub fn run(
                     )
                 })?
                 .to_vec();
+            if values.len() != frames {
+                return Err(output(
+                    trial,
+                    plugins.source,
+                    format!(
+                        "`{stem}.{axis}` has {} rows where the first marker has {frames}",
+                        values.len()
+                    ),
+                ));
+            }
             gap_report += gaps::fill(&mut values, max_run);
             markers.push(column, values);
         }

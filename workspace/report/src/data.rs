@@ -270,6 +270,8 @@ pub struct FigureEntry {
     /// `results` or `design`: where the template places it.
     pub section: String,
     pub file: String,
+    /// Of the text width: a figure with few panels would be drawn huge at full width.
+    pub width_pct: u32,
     pub caption: String,
 }
 
