@@ -279,3 +279,68 @@ fn simulated_files_read_back_through_vicon_csv_give_the_same_statistics() {
     let (ra, rb) = (read(&direct, "reps"), read(&files, "reps"));
     assert_eq!(strs(&ra, "reason"), strs(&rb, "reason"));
 }
+
+fn c3d_fixture(name: &str) -> PathBuf {
+    root().join("plugins/c3d/tests/data").join(name)
+}
+
+#[test]
+fn inspect_reports_what_ezc3d_reads_from_the_c3d_files() {
+    for (file, rate, markers, frames) in [
+        ("pyomeca-upper-limb-markers-analogs.c3d", 100.0, 51, 580),
+        ("tennis-serve-plugin-gait.c3d", 50.0, 39, 1092),
+        ("motion-analysis-walk.c3d", 60.0, 49, 151),
+    ] {
+        let meta = inspect_json(&c3d_fixture(file));
+        let t = section(&meta, "Trajectories");
+        assert_eq!(t["rate_hz"].as_f64(), Some(rate), "{file}");
+        assert_eq!(
+            t["labels"].as_array().map(Vec::len),
+            Some(markers),
+            "{file}"
+        );
+        assert_eq!(t["frames"].as_u64(), Some(frames), "{file}");
+    }
+    // ezc3d: 305 missing marker-samples in the pyomeca trial, the CSV's 915 empty cells / 3.
+    let meta = inspect_json(&c3d_fixture("pyomeca-upper-limb-markers-analogs.c3d"));
+    let gaps: u64 = section(&meta, "Trajectories")["labels"]
+        .as_array()
+        .expect("labels")
+        .iter()
+        .filter_map(|l| l["gaps"].as_u64())
+        .sum();
+    assert_eq!(gaps, 305);
+}
+
+#[test]
+fn the_pyomeca_example_gives_the_same_torque_from_the_c3d() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let protocol = example_variant(dir.path(), "  plugin: vicon-csv\n", "  plugin: c3d\n");
+    std::fs::copy(
+        c3d_fixture("pyomeca-upper-limb-markers-analogs.c3d"),
+        dir.path().join("data/trial.c3d"),
+    )
+    .expect("copy");
+    std::fs::write(
+        dir.path().join("trials.csv"),
+        "file,subject,exercise,device,load_kg\ndata/trial.c3d,daphnee,arm-elevation,free-weight,0\n",
+    )
+    .expect("table");
+    let (from_c3d, from_csv) = (dir.path().join("c3d"), dir.path().join("csv"));
+    let o = run(&protocol, &from_c3d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = run(
+        &root().join("protocols/examples/pyomeca-upper-limb.yaml"),
+        &from_csv,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (a, b) = (read(&from_c3d, "summary"), read(&from_csv, "summary"));
+    for column in [
+        "peak_torque_nm_mean",
+        "range_deg_mean",
+        "peak_velocity_deg_s_mean",
+    ] {
+        let (x, y) = (f64s(&a, column)[0], f64s(&b, column)[0]);
+        assert!((x - y).abs() < 1e-3 * y.abs(), "{column}: {x} vs {y}");
+    }
+}
