@@ -290,6 +290,14 @@ pub fn run(
                     ),
                 ));
             }
+            if values.iter().all(|v| !v.is_finite()) {
+                return Err(data(
+                    trial,
+                    format!(
+                        "marker `{label}` has no sample in the capture: all {frames} frames of `{stem}.{axis}` are gaps"
+                    ),
+                ));
+            }
             gap_report += gaps::fill(&mut values, max_run);
             markers.push(column, values);
         }

@@ -66,10 +66,23 @@ fn text(path: &Path, what: &str, raw: RawStr) -> Result<String, HostError> {
 
 /// Opens `path`. `Ok(None)` means the library is not an armbench plugin (no entry symbol).
 pub fn open(path: &Path) -> Result<Option<LoadedPlugin>, HostError> {
-    // SAFETY: loading runs the library's initialisers; plugin directories are trusted by the user who names them.
-    let library = unsafe { libloading::Library::new(path) }.map_err(|e| HostError::Open {
+    crate::elf::check(path).map_err(|reason| HostError::Open {
         path: path.to_path_buf(),
-        reason: e.to_string(),
+        reason,
+    })?;
+    // SAFETY: loading runs the library's initialisers; plugin directories are trusted by the user who names them.
+    let library = unsafe { libloading::Library::new(path) }.map_err(|e| {
+        // libloading keeps the loader's own words (e.g. "invalid ELF header") in the error's source.
+        let mut reason = e.to_string();
+        let mut cause = std::error::Error::source(&e);
+        while let Some(c) = cause {
+            reason = format!("{reason}: {c}");
+            cause = c.source();
+        }
+        HostError::Open {
+            path: path.to_path_buf(),
+            reason,
+        }
     })?;
     // SAFETY: the symbol's type is fixed by ABI v1 and every later version.
     let entry: EntryFn = match unsafe { library.get::<EntryFn>(ENTRY_SYMBOL) } {

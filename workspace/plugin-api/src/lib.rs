@@ -6,6 +6,8 @@
 //! [`Source`], [`Exercise`] or [`Model`] and write one `export_plugin!` line.
 
 pub mod abi;
+#[cfg(feature = "host")]
+mod elf;
 mod export;
 #[cfg(feature = "host")]
 pub mod host;

@@ -25,7 +25,7 @@ pub fn load(path: &Path) -> Result<(RawProtocol, String), ProtocolError> {
 pub fn load_str(path: &Path, text: &str) -> Result<RawProtocol, ProtocolError> {
     serde_yaml::from_str::<RawProtocol>(text).map_err(|e| {
         let location = e.location();
-        let message = tidy(&e.to_string());
+        let message = suggest(&tidy(&e.to_string()));
         let (field, message) = split_path(&message);
         let (field, place) = match location {
             Some(l) => {
@@ -105,6 +105,48 @@ fn refine(
 }
 
 /// serde_yaml appends " at line L column C"; the diagnostic shows the place itself.
+/// Edit distance, for "did you mean": field names are short, so the plain quadratic table is fine.
+fn distance(a: &str, b: &str) -> usize {
+    let (a, b): (Vec<char>, Vec<char>) = (a.chars().collect(), b.chars().collect());
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.iter().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let here = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(here + 1);
+            prev = here;
+        }
+    }
+    row[b.len()]
+}
+
+/// serde lists every field it expected after an unknown one; a misspelling deserves the nearest of them named.
+fn suggest(message: &str) -> String {
+    let Some(rest) = message.strip_prefix("unknown field `").or_else(|| {
+        message
+            .find(": unknown field `")
+            .map(|i| &message[i + ": unknown field `".len()..])
+    }) else {
+        return message.to_string();
+    };
+    let Some((unknown, expected)) = rest.split_once('`') else {
+        return message.to_string();
+    };
+    let nearest = expected
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(|name| (distance(unknown, name), name))
+        .min();
+    match nearest {
+        Some((d, name)) if d > 0 && d <= 2.max(unknown.chars().count() / 3) => {
+            format!("{message}; did you mean `{name}`?")
+        }
+        _ => message.to_string(),
+    }
+}
+
 fn tidy(message: &str) -> String {
     match message.rfind(" at line ") {
         Some(i) => message[..i].to_string(),
@@ -166,5 +208,25 @@ mod tests {
             "{}",
             p.message
         );
+    }
+}
+
+#[cfg(test)]
+mod suggestion_tests {
+    use super::*;
+
+    #[test]
+    fn a_near_miss_gets_the_nearest_field_and_a_far_one_nothing() {
+        assert_eq!(
+            suggest("unknown field `titel`, expected one of `id`, `title`, `description`"),
+            "unknown field `titel`, expected one of `id`, `title`, `description`; did you mean `title`?"
+        );
+        assert_eq!(
+            suggest("unknown field `cutof_hz`, expected `order` or `cutoff_hz`"),
+            "unknown field `cutof_hz`, expected `order` or `cutoff_hz`; did you mean `cutoff_hz`?"
+        );
+        let far = "unknown field `colour`, expected one of `id`, `title`";
+        assert_eq!(suggest(far), far);
+        assert_eq!(distance("kitten", "sitting"), 3);
     }
 }

@@ -1,0 +1,3 @@
+armbench: 1
+study: [unclosed
+  id: x

@@ -1,0 +1,110 @@
+//! Every entry of `tests/bad-inputs/expected.tsv` through the real binary: its exit code, its message, and no
+//! output left behind by a failed run.
+
+use std::path::Path;
+
+use armbench_e2e::{armbench, build_dir, root};
+
+fn library(stem: &str) -> std::path::PathBuf {
+    build_dir().join(format!(
+        "{}{stem}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ))
+}
+
+/// Builds the plugin folder a `.libs` file describes.
+fn plugin_folder(spec: &Path, dir: &Path) {
+    let text = std::fs::read_to_string(spec).expect("libs file");
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let mut words = line.splitn(3, ' ');
+        match (words.next(), words.next(), words.next()) {
+            (Some("text"), Some(name), Some(content)) => {
+                std::fs::write(dir.join(name), content).expect("write")
+            }
+            (Some("build"), Some(stem), None) => {
+                let from = library(stem);
+                std::fs::copy(&from, dir.join(from.file_name().expect("name"))).expect("copy");
+            }
+            (Some("head"), Some(stem), Some(bytes)) => {
+                let bytes: usize = bytes.parse().expect("byte count");
+                let all = std::fs::read(library(stem)).expect("library");
+                let name = format!(
+                    "{}{stem}_head{}",
+                    std::env::consts::DLL_PREFIX,
+                    std::env::consts::DLL_SUFFIX
+                );
+                std::fs::write(dir.join(name), &all[..bytes.min(all.len())]).expect("write");
+            }
+            _ => panic!("{}: cannot read `{line}`", spec.display()),
+        }
+    }
+}
+
+#[test]
+fn every_bad_input_gets_its_message_and_exit_code() {
+    let corpus = root().join("tests/bad-inputs");
+    let manifest = std::fs::read_to_string(corpus.join("expected.tsv")).expect("expected.tsv");
+    let tmp = tempfile::tempdir().expect("tempdir");
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for (i, line) in manifest
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.starts_with('#'))
+    {
+        let cells: Vec<&str> = line.split('\t').collect();
+        let [path, command, exit, fragment] = cells[..] else {
+            panic!("expected.tsv:{}: expected 4 tab-separated cells", i + 1);
+        };
+        count += 1;
+        let file = corpus.join(path);
+        assert!(file.exists(), "{path} is listed but missing");
+        let out = tmp.path().join(format!("out-{i}"));
+        let o = match command {
+            "run" => armbench(&[
+                "run",
+                file.to_str().expect("utf-8"),
+                "--out",
+                out.to_str().expect("utf-8"),
+            ]),
+            "inspect" => armbench(&["inspect", file.to_str().expect("utf-8")]),
+            "plugins" => {
+                let dir = tmp.path().join(format!("plugins-{i}"));
+                std::fs::create_dir_all(&dir).expect("plugin folder");
+                plugin_folder(&file, &dir);
+                armbench(&["plugins", "--plugin-dir", dir.to_str().expect("utf-8")])
+            }
+            other => panic!("expected.tsv:{}: unknown command {other}", i + 1),
+        };
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let code = o.status.code();
+        let expected: i32 = exit.parse().expect("exit code");
+        if code != Some(expected) {
+            failures.push(format!(
+                "{path}: exit {code:?}, expected {expected}\n{text}"
+            ));
+        } else if !text.contains(fragment) {
+            failures.push(format!("{path}: expected {fragment:?} in\n{text}"));
+        } else if command == "run" && expected != 0 && out.exists() {
+            failures.push(format!(
+                "{path}: a failed run left {} behind",
+                out.display()
+            ));
+        }
+    }
+    assert!(count >= 40, "the corpus has {count} entries");
+    assert!(
+        failures.is_empty(),
+        "{} of {count} entries:\n\n{}",
+        failures.len(),
+        failures.join("\n\n")
+    );
+}
