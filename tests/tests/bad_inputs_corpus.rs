@@ -13,6 +13,16 @@ fn library(stem: &str) -> std::path::PathBuf {
     ))
 }
 
+#[cfg(unix)]
+fn set_mode(path: &Path, mode: &str) {
+    use std::os::unix::fs::PermissionsExt;
+    let mode = u32::from_str_radix(mode, 8).expect("octal mode");
+    std::fs::set_permissions(path, std::fs::Permissions::from_mode(mode)).expect("chmod");
+}
+
+#[cfg(not(unix))]
+fn set_mode(_: &Path, _: &str) {}
+
 /// Builds the plugin folder a `.libs` file describes.
 fn plugin_folder(spec: &Path, dir: &Path) {
     let text = std::fs::read_to_string(spec).expect("libs file");
@@ -39,6 +49,7 @@ fn plugin_folder(spec: &Path, dir: &Path) {
                 );
                 std::fs::write(dir.join(name), &all[..bytes.min(all.len())]).expect("write");
             }
+            (Some("chmod"), Some(name), Some(mode)) => set_mode(&dir.join(name), mode),
             _ => panic!("{}: cannot read `{line}`", spec.display()),
         }
     }

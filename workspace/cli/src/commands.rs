@@ -72,7 +72,7 @@ pub fn check(protocol: &Path, plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
             names.push(name);
         }
     }
-    println!(
+    outln!(
         "{}: valid: {} subjects, {} exercises, {} devices, {} trials; plugins: {}",
         protocol.display(),
         study.subjects.len(),
@@ -188,7 +188,7 @@ pub fn run(
             eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
         }
     }
-    println!(
+    outln!(
         "{} trials in {:.2} s (report {:.2} s): {}",
         outcomes.len(),
         computed.as_secs_f64(),
@@ -212,13 +212,13 @@ pub fn design(
         ExitCode::from(FAILED)
     })?;
     match format {
-        design_output::Format::Text => print!("{}", design_output::text(&design, table)),
-        design_output::Format::Csv => print!(
+        design_output::Format::Text => out!("{}", design_output::text(&design, table)),
+        design_output::Format::Csv => out!(
             "{}",
             design_output::csv(&design, table.unwrap_or(design_output::Which::Settings))
         ),
         design_output::Format::Json => match serde_json::to_string_pretty(&design) {
-            Ok(json) => println!("{json}"),
+            Ok(json) => outln!("{json}"),
             Err(e) => {
                 diagnostics::plain(format!("cannot encode the design as JSON: {e}"));
                 return Err(ExitCode::from(FAILED));
@@ -269,13 +269,13 @@ pub fn inspect(
     })?;
     match format {
         design_output::Format::Json => match serde_json::to_string_pretty(&meta) {
-            Ok(json) => println!("{json}"),
+            Ok(json) => outln!("{json}"),
             Err(e) => {
                 diagnostics::plain(format!("cannot encode the description as JSON: {e}"));
                 return Err(ExitCode::from(FAILED));
             }
         },
-        _ => print!("{}", crate::inspect_output::text(&meta)),
+        _ => out!("{}", crate::inspect_output::text(&meta)),
     }
     Ok(())
 }
@@ -294,7 +294,7 @@ pub fn simulate(protocol: &Path, out: &Path, plugin_dirs: &[PathBuf]) -> Result<
     let written = staged
         .commit()
         .map_err(|e| failed("finishing the output folder", &e))?;
-    println!(
+    outln!(
         "{n} trials written as Nexus CSV with {}: run them with `source: {{ plugin: vicon-csv, trials_table: {} }}`",
         written.join("trials.csv").display(),
         written.join("trials.csv").display()
@@ -306,7 +306,7 @@ pub fn schema() -> Result<(), ExitCode> {
     let schema = schemars::schema_for!(RawProtocol);
     match serde_json::to_string_pretty(&schema) {
         Ok(text) => {
-            println!("{text}");
+            outln!("{text}");
             Ok(())
         }
         Err(e) => {
@@ -316,14 +316,26 @@ pub fn schema() -> Result<(), ExitCode> {
     }
 }
 
-pub fn plugins(plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
+/// The SHA-256 of a file, for provenance and `plugins --verbose`.
+fn file_sha256(path: &Path) -> String {
+    use sha2::Digest;
+    match std::fs::read(path) {
+        Ok(bytes) => format!("{:x}", sha2::Sha256::digest(&bytes)),
+        Err(e) => format!("(unreadable: {e})"),
+    }
+}
+
+pub fn plugins(plugin_dirs: &[PathBuf], verbose: bool) -> Result<(), ExitCode> {
     let registry = Registry::discover(&search_path(plugin_dirs));
-    println!(
+    outln!(
         "{:<9} {:<24} {:<9} {:<4} file",
-        "kind", "name", "version", "abi"
+        "kind",
+        "name",
+        "version",
+        "abi"
     );
     for p in &registry.plugins {
-        println!(
+        outln!(
             "{:<9} {:<24} {:<9} {:<4} {}",
             p.kind.as_str(),
             p.name,
@@ -331,9 +343,12 @@ pub fn plugins(plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
             p.abi_version,
             p.path.display()
         );
+        if verbose {
+            outln!("{:<49} sha256 {}", "", file_sha256(&p.path));
+        }
     }
     for p in &registry.shadowed {
-        println!(
+        outln!(
             "{:<9} {:<24} {:<9} {:<4} {} (shadowed by the one above)",
             p.kind.as_str(),
             p.name,
@@ -361,11 +376,25 @@ pub fn plugins(plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
 
 pub fn new_plugin(name: &str, kind: &str, dir: &Path) -> Result<(), ExitCode> {
     match crate::scaffold::new_plugin(name, kind, dir) {
-        Ok(path) => {
-            println!(
-                "wrote {}: add it to the workspace members (or build it on its own), then cargo build --release",
-                path.display()
-            );
+        Ok(written) => {
+            let path = written.crate_dir.display();
+            match written.inside {
+                // Cargo refuses to build a crate below a workspace that does not list it.
+                Some(root) => outln!(
+                    "wrote {path}: add `{}` to the `members` of {}, then `cargo build` puts the plugin beside \
+                     armbench, where it is found",
+                    written
+                        .crate_dir
+                        .strip_prefix(&root)
+                        .unwrap_or(&written.crate_dir)
+                        .display(),
+                    root.join("Cargo.toml").display()
+                ),
+                None => outln!(
+                    "wrote {path}: `cargo build` there, then `armbench plugins --plugin-dir {path}/target/debug` \
+                     lists it"
+                ),
+            }
             Ok(())
         }
         Err(message) => {

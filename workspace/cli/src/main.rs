@@ -1,5 +1,30 @@
 //! The `armbench` command line: the imperative shell around the core. Only this crate prints.
 
+/// Standard output that a closed pipe (`armbench plugins | head`) ends quietly instead of with a panic.
+mod stdout {
+    use std::io::Write;
+
+    pub fn write(args: std::fmt::Arguments) {
+        let mut out = std::io::stdout().lock();
+        if let Err(e) = out.write_fmt(args).and_then(|()| out.flush()) {
+            if e.kind() == std::io::ErrorKind::BrokenPipe {
+                std::process::exit(0);
+            }
+            eprintln!("error: cannot write to standard output: {e}");
+            std::process::exit(1);
+        }
+    }
+}
+
+macro_rules! out {
+    ($($arg:tt)*) => { $crate::stdout::write(format_args!($($arg)*)) };
+}
+
+macro_rules! outln {
+    () => { $crate::stdout::write(format_args!("\n")) };
+    ($($arg:tt)*) => { $crate::stdout::write(format_args!("{}\n", format_args!($($arg)*))) };
+}
+
 mod commands;
 mod date;
 mod design_output;
@@ -88,6 +113,9 @@ enum Command {
     Plugins {
         #[arg(long = "plugin-dir")]
         plugin_dirs: Vec<PathBuf>,
+        /// Also show each library's SHA-256.
+        #[arg(long)]
+        verbose: bool,
     },
     /// Plugin authoring.
     #[command(subcommand)]
@@ -144,7 +172,10 @@ fn main() -> ExitCode {
             plugin_dirs,
         } => commands::simulate(&protocol, &out, &plugin_dirs),
         Command::Schema => commands::schema(),
-        Command::Plugins { plugin_dirs } => commands::plugins(&plugin_dirs),
+        Command::Plugins {
+            plugin_dirs,
+            verbose,
+        } => commands::plugins(&plugin_dirs, verbose),
         Command::Plugin(PluginCommand::New { name, kind, dir }) => {
             commands::new_plugin(&name, &kind, &dir)
         }

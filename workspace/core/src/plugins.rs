@@ -8,6 +8,33 @@ use armbench_plugin_api::host::{self, HostError, LoadedPlugin};
 /// Environment variable with extra plugin folders, separated like `PATH`.
 pub const PLUGIN_PATH_VAR: &str = "ARMBENCH_PLUGIN_PATH";
 
+/// Set to `1` to load plugins from folders or files that other users may write.
+pub const ALLOW_INSECURE_VAR: &str = "ARMBENCH_ALLOW_INSECURE_PLUGINS";
+
+/// Why a folder or library must not be trusted: loading a library runs its code, so anyone who can write it, or
+/// put a file beside it, could run code as the user.
+#[cfg(unix)]
+fn insecure(path: &Path) -> Option<String> {
+    use std::os::unix::fs::PermissionsExt;
+    let mode = std::fs::metadata(path).ok()?.permissions().mode();
+    (mode & 0o002 != 0).then(|| {
+        format!(
+            "it is writable by every user (mode {:o}), so anyone could replace what armbench runs; \
+             remove that permission (chmod o-w) or set {ALLOW_INSECURE_VAR}=1 to load it anyway",
+            mode & 0o7777
+        )
+    })
+}
+
+#[cfg(not(unix))]
+fn insecure(_: &Path) -> Option<String> {
+    None
+}
+
+fn allow_insecure() -> bool {
+    std::env::var_os(ALLOW_INSECURE_VAR).is_some_and(|v| v == "1")
+}
+
 /// What a search found.
 #[derive(Debug, Default)]
 pub struct Registry {
@@ -64,16 +91,31 @@ impl Registry {
             searched: dirs.to_vec(),
             ..Default::default()
         };
+        let allow = allow_insecure();
         for dir in dirs {
             let Ok(entries) = std::fs::read_dir(dir) else {
                 continue;
             };
+            if let Some(why) = insecure(dir).filter(|_| !allow) {
+                registry.broken.push(HostError::Open {
+                    path: dir.clone(),
+                    reason: format!("plugin folder refused: {why}"),
+                });
+                continue;
+            }
             let mut files: Vec<PathBuf> = entries
                 .filter_map(|e| e.ok().map(|e| e.path()))
                 .filter(|p| is_library(p))
                 .collect();
             files.sort();
             for file in files {
+                if let Some(why) = insecure(&file).filter(|_| !allow) {
+                    registry.broken.push(HostError::Open {
+                        path: file.clone(),
+                        reason: format!("library refused: {why}"),
+                    });
+                    continue;
+                }
                 match host::open(&file) {
                     Ok(Some(plugin)) => {
                         let taken = registry

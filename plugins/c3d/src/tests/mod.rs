@@ -1,6 +1,7 @@
 mod formats;
 mod malformed;
 mod plugin;
+mod properties;
 mod real_files;
 mod writer;
 

@@ -7,6 +7,7 @@ use crate::{Capture, ReadError, read_from};
 
 mod malformed;
 mod plugin;
+mod properties;
 mod real_files;
 mod round_trip;
 mod throughput;

@@ -6,6 +6,9 @@ mod locate;
 mod raw;
 mod values;
 
+#[cfg(test)]
+mod fuzz_tests;
+
 pub use error::{Problem, ProtocolError};
 pub use load::{load, load_str};
 pub use locate::locate;

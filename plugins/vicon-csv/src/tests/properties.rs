@@ -1,0 +1,54 @@
+//! Property tests: random bytes and random mutations of the real files read to Ok or a clean error, never a panic.
+
+use proptest::prelude::*;
+
+use super::fixture;
+use crate::read_from;
+
+fn cases() -> u32 {
+    std::env::var("ARMBENCH_FUZZ_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(500)
+}
+
+fn real_file(which: bool) -> &'static [u8] {
+    use std::sync::OnceLock;
+    static FILES: OnceLock<[Vec<u8>; 2]> = OnceLock::new();
+    let files = FILES.get_or_init(|| {
+        [
+            std::fs::read(fixture("pyomeca-upper-limb-markers.csv")).expect("pyomeca"),
+            std::fs::read(fixture("tennis-serve-plugin-gait-multisection.csv")).expect("tennis"),
+        ]
+    });
+    &files[usize::from(which)]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+    #[test]
+    fn random_bytes_read_or_refuse(bytes in proptest::collection::vec(any::<u8>(), 0..2048)) {
+        let _ = read_from(bytes.as_slice(), "random.csv");
+    }
+
+    #[test]
+    fn mutated_real_files_read_or_refuse(
+        which in any::<bool>(),
+        edits in proptest::collection::vec((any::<usize>(), 0usize..16, any::<u8>()), 1..6),
+        cut in proptest::option::of(any::<usize>()),
+    ) {
+        let mut bytes = real_file(which).to_vec();
+        for (at, len, byte) in edits {
+            let at = at % bytes.len();
+            let end = (at + len).min(bytes.len());
+            // Overwrite a run with one byte from the grammar's alphabet, or any byte.
+            let b = match byte % 8 { 0 => b',', 1 => b'\n', 2 => b';', 3 => b'-', 4 => b'e', 5 => b'\r', _ => byte };
+            bytes.splice(at..end, std::iter::once(b));
+        }
+        if let Some(cut) = cut {
+            bytes.truncate(cut % (bytes.len() + 1));
+        }
+        let _ = read_from(bytes.as_slice(), "mutated.csv");
+    }
+}
