@@ -1,6 +1,7 @@
-//! `armbench plugin new` writes a plugin crate of the asked kind, and refuses bad names, kinds and overwrites.
+//! `armbench plugin new` writes a plugin crate of the asked kind that builds, passes its own tests and loads, and
+//! refuses bad names, kinds and overwrites.
 
-use armbench_e2e::{armbench, root, stderr};
+use armbench_e2e::{armbench, build_dir, root, stderr};
 
 #[test]
 fn writes_each_kind_and_refuses_bad_requests() {
@@ -56,4 +57,85 @@ fn writes_each_kind_and_refuses_bad_requests() {
         assert!(stderr(&o).contains(expected), "{args:?}: {}", stderr(&o));
     }
     std::fs::remove_dir_all(&dir).expect("clean up");
+}
+
+/// What a plugin author does with a fresh crate, outside the checkout: build it, run its own tests, list it.
+#[test]
+fn each_generated_kind_builds_passes_its_own_tests_and_loads() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path().to_str().expect("utf-8");
+    // One target folder for the three crates and for every run, beside the workspace's own, so their
+    // dependencies are compiled once; it is not the workspace's, whose lock the running `cargo test` may hold.
+    let target = build_dir()
+        .parent()
+        .map(|t| t.join("scaffold-test"))
+        .expect("target folder");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let kinds = ["model", "exercise", "source"];
+    for kind in kinds {
+        let name = format!("scaffolded-{kind}");
+        let o = armbench(&["plugin", "new", &name, "--kind", kind, "--dir", d]);
+        assert!(o.status.success(), "{kind}: {}", stderr(&o));
+        let crate_dir = dir.path().join(&name);
+        let manifest = std::fs::read_to_string(crate_dir.join("Cargo.toml")).expect("Cargo.toml");
+        // Outside the checkout the API is named by its absolute path.
+        let api = std::fs::canonicalize(root().join("workspace/plugin-api")).expect("plugin-api");
+        assert!(
+            manifest.contains(&format!("path = \"{}\"", api.display())),
+            "{manifest}"
+        );
+        // The workspace's lock pins the same dependency versions as the workspace, and --offline keeps the test
+        // off the network: the workspace's build has fetched every one of them.
+        std::fs::copy(root().join("Cargo.lock"), crate_dir.join("Cargo.lock")).expect("lock");
+        let tested = std::process::Command::new(&cargo)
+            .args(["test", "--offline"])
+            .current_dir(&crate_dir)
+            .env("CARGO_TARGET_DIR", &target)
+            .output()
+            .expect("cargo runs");
+        let out = String::from_utf8_lossy(&tested.stdout);
+        assert!(
+            tested.status.success(),
+            "{kind}: cargo test failed:\n{out}\n{}",
+            stderr(&tested)
+        );
+        // Each template carries two tests of its own.
+        assert!(
+            out.contains("test result: ok. 2 passed; 0 failed"),
+            "{kind}:\n{out}"
+        );
+        assert!(
+            !stderr(&tested).contains("warning:"),
+            "{kind}: the generated crate has warnings:\n{}",
+            stderr(&tested)
+        );
+        // `cargo test` leaves the library in `deps/`; `cargo build` puts it where a plugin folder points.
+        let built = std::process::Command::new(&cargo)
+            .args(["build", "--offline"])
+            .current_dir(&crate_dir)
+            .env("CARGO_TARGET_DIR", &target)
+            .output()
+            .expect("cargo runs");
+        assert!(built.status.success(), "{kind}: {}", stderr(&built));
+    }
+    let debug = target.join("debug");
+    let o = armbench(&["plugins", "--plugin-dir", debug.to_str().expect("utf-8")]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let listed = String::from_utf8_lossy(&o.stdout).into_owned();
+    for kind in kinds {
+        let name = format!("scaffolded-{kind}");
+        let file = debug.join(format!(
+            "{}armbench_plugin_{}{}",
+            std::env::consts::DLL_PREFIX,
+            name.replace('-', "_"),
+            std::env::consts::DLL_SUFFIX
+        ));
+        let row = format!("{kind} {name} 0.1.0 1 {}", file.display());
+        assert!(
+            listed
+                .lines()
+                .any(|l| l.split_whitespace().collect::<Vec<_>>().join(" ") == row),
+            "expected the row `{row}` in:\n{listed}"
+        );
+    }
 }
