@@ -133,6 +133,21 @@ impl Study {
     }
 }
 
+/// Bounds that keep an absurd protocol from exhausting memory: each is far beyond any real study, and each is
+/// stated in protocols/README.md.
+pub mod limits {
+    /// A capture rate, Hz.
+    pub const RATE_HZ: f64 = 10_000.0;
+    /// Repetitions per trial.
+    pub const REPETITIONS: u32 = 1_000;
+    /// One lift or lower, s.
+    pub const PHASE_S: f64 = 60.0;
+    /// Points of a normalised repetition.
+    pub const NORMALISE_POINTS: u32 = 10_001;
+    /// Trials in one study.
+    pub const TRIALS: usize = 1_000_000;
+}
+
 /// Collects problems with their places in the file.
 struct Checker<'a> {
     text: &'a str,
@@ -474,6 +489,35 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
     c.window("validity.lower_s", raw.validity.lower_s);
 
     let rate = raw.capture.rate_hz.get();
+    if rate > limits::RATE_HZ {
+        c.fail(
+            "capture.rate_hz",
+            format!(
+                "expected at most {} Hz (motion capture runs at 50-2,000 Hz), found {rate} Hz",
+                limits::RATE_HZ
+            ),
+        );
+    }
+    if reps.performed > limits::REPETITIONS {
+        c.fail(
+            "repetitions.performed",
+            format!(
+                "expected at most {} repetitions per trial, found {}",
+                limits::REPETITIONS,
+                reps.performed
+            ),
+        );
+    }
+    for (i, e) in raw.exercises.iter().enumerate() {
+        for (field, v) in [("lift_s", e.lift_s.get()), ("lower_s", e.lower_s.get())] {
+            if v > limits::PHASE_S {
+                c.fail(
+                    format!("exercises[{i}].{field}"),
+                    format!("expected at most {} s, found {v} s", limits::PHASE_S),
+                );
+            }
+        }
+    }
     let filter = &raw.processing.filter;
     if ![2, 4, 6, 8].contains(&filter.order) {
         c.fail(
@@ -494,6 +538,16 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                 ),
             );
         }
+    }
+    if raw.processing.normalise_points > limits::NORMALISE_POINTS {
+        c.fail(
+            "processing.normalise_points",
+            format!(
+                "expected at most {}, found {}",
+                limits::NORMALISE_POINTS,
+                raw.processing.normalise_points
+            ),
+        );
     }
     if raw.processing.normalise_points < 2 {
         c.fail(
@@ -583,6 +637,16 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
         config
     };
     let mut trials: Vec<Trial> = Vec::new();
+    // Counted before anything is built, so a protocol that expands absurdly costs nothing.
+    let planned = subjects
+        .len()
+        .saturating_mul(exercises.len())
+        .saturating_mul(
+            devices
+                .iter()
+                .map(|d| d.loads_kg.len())
+                .fold(0usize, usize::saturating_add),
+        );
     if let Some(table) = &raw.source.trials_table {
         let table_path = protocol_dir.join(table);
         match trial_table::read(&table_path) {
@@ -677,6 +741,14 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                 }
             }
         }
+    } else if planned > limits::TRIALS {
+        c.fail(
+            "subjects",
+            format!(
+                "the protocol expands to {planned} trials; armbench runs at most {} in one study (split it)",
+                limits::TRIALS
+            ),
+        );
     } else {
         let mut missing = Vec::new();
         for (si, s) in subjects.iter().enumerate() {

@@ -120,6 +120,21 @@ pub fn read(path: &Path) -> Result<Vec<TableRow>, String> {
                 return Err(at(line, format!("{name}: expected a value, found none")));
             }
         }
+        if let Some(i) = session
+            && !c[i].is_empty()
+            && !c[i]
+                .chars()
+                .all(|ch| ch.is_ascii_alphanumeric() || ch == '-' || ch == '_')
+        {
+            // The session names files and folders of the outputs: nothing that could climb out of them.
+            return Err(at(
+                line,
+                format!(
+                    "session: expected letters, digits, `-` or `_`, found `{}`",
+                    c[i]
+                ),
+            ));
+        }
         rows.push(TableRow {
             line,
             file: base.join(&c[file]),
