@@ -115,7 +115,8 @@ fn export_opensim(
             ),
             ("sto", armbench_core::opensim::write_sto),
         ] {
-            let path = dir.join(format!("{name}.{ext}"));
+            let path = armbench_core::output::inside(&dir, Path::new(&format!("{name}.{ext}")))
+                .map_err(|e| e.to_string())?;
             let fail = |e: std::io::Error| format!("{}: {e}", path.display());
             let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
             write(&mut out, &name, series)

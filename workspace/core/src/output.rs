@@ -23,6 +23,22 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> OutputError + '_ {
     }
 }
 
+/// `dir` joined with `rel`, refused when `rel` could leave `dir`: an absolute path, `..`, or a root or prefix.
+/// Output names are built from ids and sessions that are already checked; this keeps it so if one slips through.
+pub fn inside(dir: &Path, rel: &Path) -> Result<PathBuf, OutputError> {
+    use std::path::Component;
+    if rel.as_os_str().is_empty() || !rel.components().all(|c| matches!(c, Component::Normal(_))) {
+        return Err(OutputError::Io {
+            path: rel.to_path_buf(),
+            message: format!(
+                "refused: an output file must stay inside {}, and this path would leave it",
+                dir.display()
+            ),
+        });
+    }
+    Ok(dir.join(rel))
+}
+
 pub struct Staged {
     target: PathBuf,
     staging: PathBuf,
@@ -92,6 +108,18 @@ impl Drop for Staged {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn output_names_cannot_leave_their_folder() {
+        let dir = Path::new("/tmp/out");
+        assert_eq!(
+            inside(dir, Path::new("male/curl.csv")).ok(),
+            Some(PathBuf::from("/tmp/out/male/curl.csv"))
+        );
+        for bad in ["../x.csv", "/etc/passwd", "a/../../b", ""] {
+            assert!(inside(dir, Path::new(bad)).is_err(), "{bad}");
+        }
+    }
 
     #[test]
     fn nothing_appears_unless_committed_and_foreign_folders_are_kept() {

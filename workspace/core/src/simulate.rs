@@ -43,7 +43,8 @@ pub fn write(study: &Study, plugins: &StudyPlugins, dir: &Path) -> Result<usize,
                 })
                 .collect();
             let t = &study.trials[i];
-            let path = dir.join(trial_file(study, i));
+            let path =
+                crate::output::inside(dir, &trial_file(study, i)).map_err(|e| e.to_string())?;
             let fail = |e: std::io::Error| format!("{}: {e}", path.display());
             if let Some(parent) = path.parent() {
                 std::fs::create_dir_all(parent).map_err(fail)?;
