@@ -42,7 +42,18 @@ pub struct Config {
     /// Shoulder centre (RSHO) in the lab frame, m; the subject faces +y, z is up.
     #[serde(default = "defaults::shoulder_m")]
     pub shoulder_m: [f64; 3],
+    /// The movement to simulate in place of the exercise's own, for an exercise plugin whose movement names
+    /// this source does not know (`bent_arm_front_raise` simulated as a `front_raise` with `elbow_deg: 90`).
+    #[serde(default)]
+    pub simulate_as: Option<String>,
+    /// The elbow's flexion held through a raise, degrees: θ_f = θ_u + elbow_deg. 0 is the straight arm of the
+    /// paper's raises. A curl moves the elbow itself and refuses it.
+    #[serde(default)]
+    pub elbow_deg: f64,
 }
+
+/// The movements this source can simulate.
+pub const MOVEMENTS: [&str; 3] = ["lateral_raise", "front_raise", "curl"];
 
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -118,6 +129,20 @@ impl Config {
                 self.gap_frames
             )));
         }
+        if let Some(name) = &self.simulate_as
+            && !MOVEMENTS.contains(&name.as_str())
+        {
+            return Err(PluginError(format!(
+                "simulate_as: expected one of `lateral_raise`, `front_raise`, `curl`, found `{name}`"
+            )));
+        }
+        // Past 150° the forearm would pass through the upper arm.
+        if !(self.elbow_deg.is_finite() && (0.0..=150.0).contains(&self.elbow_deg)) {
+            return Err(PluginError(format!(
+                "elbow_deg: expected 0 to 150 degrees of elbow flexion, found {}",
+                self.elbow_deg
+            )));
+        }
         if let Some(bad) = self.failing_reps.iter().find(|f| f.rep == 0) {
             return Err(PluginError(format!(
                 "failing_reps: rep numbers start at 1, found {}",
@@ -154,10 +179,15 @@ impl Source for SimulatedCapture {
                 bad.rep, request.repetitions
             )));
         }
+        let movement = self
+            .config
+            .simulate_as
+            .as_deref()
+            .unwrap_or(&request.movement);
         let mut rng = rng::SplitMix::new(request.seed);
-        let plan = motion::plan(&self.config, request, &mut rng)?;
+        let plan = motion::plan(&self.config, request, movement, &mut rng)?;
         let kinematics = motion::sample(&plan, request.rate_hz);
-        let mut table = markers::place(&self.config, request, &kinematics, &mut rng)?;
+        let mut table = markers::place(&self.config, request, movement, &kinematics, &mut rng)?;
         markers::punch_gaps(&self.config, &plan, request.rate_hz, &mut table, &mut rng);
         for (name, values) in kinematics.truth_columns() {
             table.push(name, values);

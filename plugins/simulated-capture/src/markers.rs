@@ -16,13 +16,15 @@ const HAND_HALF_LENGTH: f64 = 0.04;
 /// Markers whose gaps the simulator may punch: the arm, not the thorax.
 const GAP_MARKERS: [&str; 6] = ["RSHO", "RLEL", "RMEL", "RMWR", "RLWR", "RFIN"];
 
+/// `movement` is the request's, or `simulate_as` in its place.
 pub fn place(
     config: &Config,
     request: &CaptureRequest,
+    movement: &str,
     kinematics: &Kinematics,
     rng: &mut SplitMix,
 ) -> Result<Table, PluginError> {
-    let (horizontal, normal) = match request.movement.as_str() {
+    let (horizontal, normal) = match movement {
         "lateral_raise" => ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
         _ => ([0.0, 1.0, 0.0], [1.0, 0.0, 0.0]),
     };

@@ -21,22 +21,33 @@ pub struct Plan {
     pub duration: f64,
     /// The curl drives θ_f with θ_u held at 0; the raises move both together.
     pub curl: bool,
+    /// In a raise, θ_f − θ_u, rad.
+    pub elbow: f64,
 }
 
+/// `movement` is the request's, or `simulate_as` in its place.
 pub fn plan(
     config: &Config,
     request: &CaptureRequest,
+    movement: &str,
     rng: &mut SplitMix,
 ) -> Result<Plan, PluginError> {
-    let curl = match request.movement.as_str() {
+    let curl = match movement {
         "lateral_raise" | "front_raise" => false,
         "curl" => true,
         other => {
             return Err(PluginError(format!(
-                "movement: expected one of `lateral_raise`, `front_raise`, `curl`, found `{other}`"
+                "movement: expected one of `lateral_raise`, `front_raise`, `curl`, found `{other}`; an exercise \
+                 with movements of its own can name one of these in this source's `simulate_as`"
             )));
         }
     };
+    if curl && config.elbow_deg != 0.0 {
+        return Err(PluginError(format!(
+            "elbow_deg: holds the elbow in a raise, but a curl moves it; found {} for movement `curl`",
+            config.elbow_deg
+        )));
+    }
     let [from, to] = request.range_deg.map(f64::to_radians);
     let mut reps = Vec::new();
     let mut t = config.lead_s;
@@ -74,6 +85,7 @@ pub fn plan(
         reps,
         duration,
         curl,
+        elbow: config.elbow_deg.to_radians(),
     })
 }
 
@@ -148,9 +160,10 @@ pub fn sample(plan: &Plan, rate_hz: f64) -> Kinematics {
             theta_f: driving,
         }
     } else {
+        let [p, v, a] = driving.clone();
         Kinematics {
-            theta_u: driving.clone(),
-            theta_f: driving,
+            theta_u: driving,
+            theta_f: [p.iter().map(|x| x + plan.elbow).collect(), v, a],
         }
     }
 }

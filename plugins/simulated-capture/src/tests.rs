@@ -112,3 +112,84 @@ fn bad_configuration_is_refused() {
     .expect("c");
     assert!(sim.capture(&request("curl")).is_err());
 }
+
+#[test]
+fn a_raise_can_hold_the_elbow_bent_for_an_exercise_with_its_own_movement_name() {
+    let mut config = quiet();
+    config["simulate_as"] = "front_raise".into();
+    config["elbow_deg"] = 90.0.into();
+    let t = SimulatedCapture::new(&config)
+        .expect("config")
+        .capture(&request("bent_arm_front_raise"))
+        .expect("capture");
+    let (u, f) = (
+        t.get("truth.theta_u").expect("u"),
+        t.get("truth.theta_f").expect("f"),
+    );
+    assert!(
+        u.iter()
+            .zip(f)
+            .all(|(u, f)| (f - u - 90f64.to_radians()).abs() < 1e-12)
+    );
+    assert_eq!(
+        t.get("truth.dtheta_u").expect("u"),
+        t.get("truth.dtheta_f").expect("f")
+    );
+    // At the top of a rep (θ_u = 90°) the upper arm points forward and the forearm straight up: the wrist lies
+    // 280 mm in front of RSHO and 352 − 40 = 312 mm above the elbow, in the sagittal plane (x unchanged).
+    let top = u
+        .iter()
+        .position(|v| (v - std::f64::consts::FRAC_PI_2).abs() < 1e-12)
+        .expect("a frame at the top");
+    let at = |name: &str, axis: &str| t.get(&format!("{name}.{axis}")).expect("marker")[top];
+    let wrist = |axis: &str| (at("RMWR", axis) + at("RLWR", axis)) / 2.0;
+    let elbow = |axis: &str| (at("RLEL", axis) + at("RMEL", axis)) / 2.0;
+    assert!((elbow("y") - at("RSHO", "y") - 0.280).abs() < 1e-12);
+    assert!((elbow("z") - at("RSHO", "z")).abs() < 1e-12);
+    assert!((wrist("z") - elbow("z") - 0.312).abs() < 1e-12);
+    assert!((wrist("y") - elbow("y")).abs() < 1e-12);
+    assert!((wrist("x") - at("RSHO", "x")).abs() < 1e-12);
+}
+
+#[test]
+fn a_movement_it_does_not_know_and_a_bent_elbow_in_a_curl_are_refused() {
+    let err = SimulatedCapture::new(&quiet())
+        .expect("config")
+        .capture(&request("bent_arm_front_raise"))
+        .expect_err("unknown");
+    assert!(
+        err.0.contains("found `bent_arm_front_raise`") && err.0.contains("simulate_as"),
+        "{}",
+        err.0
+    );
+    let mut config = quiet();
+    config["elbow_deg"] = 30.0.into();
+    let err = SimulatedCapture::new(&config)
+        .expect("config")
+        .capture(&request("curl"))
+        .expect_err("curl");
+    assert!(
+        err.0.starts_with("elbow_deg: holds the elbow in a raise"),
+        "{}",
+        err.0
+    );
+    for (bad, needle) in [
+        (
+            serde_json::json!({"simulate_as": "squat"}),
+            "simulate_as: expected one of",
+        ),
+        (
+            serde_json::json!({"elbow_deg": 170}),
+            "elbow_deg: expected 0 to 150",
+        ),
+        (
+            serde_json::json!({"elbow_deg": -5}),
+            "elbow_deg: expected 0 to 150",
+        ),
+    ] {
+        match SimulatedCapture::new(&bad) {
+            Ok(_) => panic!("{bad} was accepted"),
+            Err(e) => assert!(e.0.contains(needle), "{bad}: {}", e.0),
+        }
+    }
+}

@@ -45,7 +45,7 @@ fn cutoff_words(study: &Study, outcomes: &[TrialOutcome]) -> String {
 type Figures = Vec<(String, String)>;
 
 /// Fig. 6: one figure per exercise; the total torque above and its inertial part below, a column per subject,
-/// colour per load and a dashed line for every device but the reference.
+/// colour per load and a line style per device, the reference solid.
 fn torque_figures(
     study: &Study,
     outcomes: &[TrialOutcome],
@@ -81,7 +81,7 @@ fn torque_figures(
         let mut inertials = Vec::new();
         for subject in &study.subjects {
             let (mut total, mut inertial) = (Vec::new(), Vec::new());
-            for device in &devices {
+            for (di, device) in devices.iter().enumerate() {
                 for (&load, session) in device
                     .loads_kg
                     .iter()
@@ -105,7 +105,7 @@ fn torque_figures(
                         sd,
                         colour: loads.iter().position(|l| *l == load).unwrap_or(0)
                             + loads.len() * sessions.iter().position(|x| x == session).unwrap_or(0),
-                        dashed: device.id != reference.id,
+                        style: di,
                     };
                     total.push(series(c.torque_mean.clone(), c.torque_sd.clone()));
                     inertial.push(series(c.inertial_mean.clone(), c.inertial_sd.clone()));
@@ -133,11 +133,11 @@ fn torque_figures(
         let svg = torque_figure(&totals, columns).map_err(|e| format!("figure {name}: {e}"))?;
         let styles = if devices.len() > 1 {
             format!(
-                "; {} solid, {} dashed; colour per load",
-                reference.name,
-                devices[1..]
+                "; {}; colour per load",
+                devices
                     .iter()
-                    .map(|d| d.name.as_str())
+                    .enumerate()
+                    .map(|(i, d)| format!("{} {}", d.name, style_name(i)))
                     .collect::<Vec<_>>()
                     .join(", ")
             )

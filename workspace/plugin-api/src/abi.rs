@@ -170,4 +170,26 @@ pub struct PluginDescriptor {
 // SAFETY: a descriptor is immutable static data: pointers to 'static strings and to functions.
 unsafe impl Sync for PluginDescriptor {}
 
+/// The size of this version's descriptor: what `export_plugin!` writes in `size`.
 pub const DESCRIPTOR_SIZE: u32 = std::mem::size_of::<PluginDescriptor>() as u32;
+
+/// The size of ABI v1's descriptor as first released: every field through `release`, counted from the field
+/// types so that it stays what it was whatever the struct becomes. The host accepts any `size` from this up:
+/// a larger one is a later v1 with fields added at the end, which this host ignores.
+pub const V1_DESCRIPTOR_SIZE: u32 = (4 * std::mem::size_of::<u32>()
+    + 2 * std::mem::size_of::<RawStr>()
+    + std::mem::size_of::<CreateFn>()
+    + std::mem::size_of::<RunFn>()
+    + std::mem::size_of::<DestroyFn>()
+    + std::mem::size_of::<ReleaseFn>()) as u32;
+
+// The first v1 fields must keep their offsets: a field goes after `release`, never before.
+const _: () = assert!(
+    std::mem::offset_of!(PluginDescriptor, release) + std::mem::size_of::<ReleaseFn>()
+        == V1_DESCRIPTOR_SIZE as usize
+);
+
+// While the descriptor is exactly v1 the host may view any accepted plugin's descriptor as a whole
+// `PluginDescriptor`. When a field is added this fails: the host must then read the v1 prefix, and each new
+// field only from plugins whose `size` covers it (older ones do not have it).
+const _: () = assert!(DESCRIPTOR_SIZE == V1_DESCRIPTOR_SIZE);

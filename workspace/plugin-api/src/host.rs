@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::abi::{
-    ABI_VERSION, DESCRIPTOR_SIZE, ENTRY_SYMBOL, PluginDescriptor, PluginKind, RawColumn, RawReply,
-    RawStr, RawTable, STATUS_OK, STATUS_PANIC,
+    ABI_VERSION, ENTRY_SYMBOL, PluginDescriptor, PluginKind, RawColumn, RawReply, RawStr, RawTable,
+    STATUS_OK, STATUS_PANIC, V1_DESCRIPTOR_SIZE,
 };
 use crate::table::Table;
 
@@ -25,7 +25,7 @@ pub enum HostError {
         expected: u32,
     },
     #[error(
-        "{path}: plugin descriptor is {found} bytes, expected at least {expected}: the library is damaged or not an armbench plugin"
+        "{path}: plugin descriptor is {found} bytes, but an ABI v1 descriptor has at least {expected}: the library is damaged or not built for ABI v1"
     )]
     DescriptorTooSmall {
         path: PathBuf,
@@ -112,14 +112,17 @@ pub fn open(path: &Path) -> Result<Option<LoadedPlugin>, HostError> {
             expected: ABI_VERSION,
         });
     }
-    if size < DESCRIPTOR_SIZE {
+    // Against v1 as first released, not this host's own descriptor: a plugin built before fields were added
+    // stays loadable. A larger `size` is a newer v1 whose extra fields this host does not read.
+    if size < V1_DESCRIPTOR_SIZE {
         return Err(HostError::DescriptorTooSmall {
             path: path.to_path_buf(),
             found: size,
-            expected: DESCRIPTOR_SIZE,
+            expected: V1_DESCRIPTOR_SIZE,
         });
     }
-    // SAFETY: version and size checked; the library is never unloaded, so the reference is 'static.
+    // SAFETY: version and size checked, and `PluginDescriptor` is exactly v1's fields (asserted in `abi`), so the
+    // plugin's descriptor covers it; the library is never unloaded, so the reference is 'static.
     let descriptor: &'static PluginDescriptor = unsafe { &*ptr };
     let kind = PluginKind::from_raw(descriptor.kind).ok_or_else(|| HostError::BadDescriptor {
         path: path.to_path_buf(),

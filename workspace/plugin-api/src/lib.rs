@@ -4,11 +4,18 @@
 //! [`abi::PluginDescriptor`]. Only strings (pointer + length, UTF-8) and named `f64` columns cross the boundary;
 //! configuration and requests travel as JSON text. Authors never touch the raw types: they implement
 //! [`Source`], [`Exercise`] or [`Model`] and write one `export_plugin!` line.
+//!
+//! The [`guide`] is the plugin author's guide (`plugins/README.md`): what each kind receives and returns, the
+//! lifecycle, errors, threads, versions and the compatibility rules of ABI v1, with an example that is compiled
+//! and run as a doc test.
 
 pub mod abi;
 #[cfg(feature = "host")]
 mod elf;
 mod export;
+// The guide lives beside the plugins it describes; included here, its examples run as doc tests.
+#[doc = include_str!("../../../plugins/README.md")]
+pub mod guide {}
 #[cfg(feature = "host")]
 pub mod host;
 pub mod requests;

@@ -15,6 +15,10 @@ impl<T: std::fmt::Display> From<T> for PluginError {
 
 /// Produces a trial's markers: columns `LABEL.x`, `LABEL.y`, `LABEL.z` in metres (NaN for gaps) and `meta`
 /// with `rate_hz`. A simulator may add `truth.*` columns with the kinematics it generated.
+///
+/// For all three traits: `new` receives the plugin's settings and may be called many times, on several threads
+/// at once; an instance is used by one thread at a time but may move between threads, hence `Send` (see the
+/// [guide](crate::guide), "Threads").
 pub trait Source: Sized + Send {
     const NAME: &'static str;
     const VERSION: &'static str;

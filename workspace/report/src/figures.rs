@@ -28,8 +28,26 @@ pub struct CurveSeries {
     pub sd: Vec<f64>,
     /// Index into the palette: one per load.
     pub colour: usize,
-    /// Dashed for every device but the reference.
-    pub dashed: bool,
+    /// Line style, one per device: 0 solid (the reference), then dashed, dotted, long-dashed, … (see [`DASHES`]).
+    pub style: usize,
+}
+
+/// The (dash, gap) lengths of styles 1, 2, … in pixels; style 0 is solid. With more devices than this the
+/// patterns repeat.
+pub const DASHES: [(u32, u32); 3] = [(7, 4), (2, 3), (14, 4)];
+
+fn dash(style: usize) -> Option<(u32, u32)> {
+    style.checked_sub(1).map(|k| DASHES[k % DASHES.len()])
+}
+
+/// The name of a style, for captions.
+pub fn style_name(style: usize) -> &'static str {
+    match dash(style) {
+        None => "solid",
+        Some((7, _)) => "dashed",
+        Some((2, _)) => "dotted",
+        Some(_) => "long-dashed",
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -62,9 +80,9 @@ fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
-fn draw_series<DB: DrawingBackend>(
+fn draw_series<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<
-        '_,
+        'a,
         DB,
         Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
     >,
@@ -88,7 +106,7 @@ fn draw_series<DB: DrawingBackend>(
     chart
         .draw_series(std::iter::once(Polygon::new(
             band,
-            c.mix(if s.dashed { 0.12 } else { 0.2 }),
+            c.mix(if s.style > 0 { 0.12 } else { 0.2 }),
         )))
         .map_err(err)?;
     let mean: Vec<(f64, f64)> = s
@@ -99,16 +117,19 @@ fn draw_series<DB: DrawingBackend>(
         .filter(|(_, v)| v.is_finite())
         .collect();
     let label = format!("{}: mean ± SD", s.label);
-    if s.dashed {
+    if let Some((on, off)) = dash(s.style) {
         chart
-            .draw_series(DashedLineSeries::new(mean, 7, 4, c.stroke_width(2)))
+            .draw_series(DashedLineSeries::new(mean, on, off, c.stroke_width(2)))
             .map_err(err)?
             .label(label)
             .legend(move |(x, y)| {
-                PathElement::new(
-                    vec![(x, y), (x + 7, y), (x + 11, y), (x + 20, y)],
-                    c.stroke_width(2),
-                )
+                // The swatch shows the pattern: up to four dashes over its 20 px, cut at the end.
+                let piece = |k: u32| {
+                    let from = (k * (on + off)).min(20) as i32;
+                    let to = (k * (on + off) + on).min(20) as i32;
+                    PathElement::new(vec![(from, 0), (to, 0)], c.stroke_width(2))
+                };
+                EmptyElement::at((x, y)) + piece(0) + piece(1) + piece(2) + piece(3)
             });
     } else {
         chart

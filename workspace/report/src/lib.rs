@@ -7,7 +7,8 @@ mod world;
 
 pub use data::*;
 pub use figures::{
-    CurveSeries, InertiaGroup, TorquePanel, inertia_figure, thousands, torque_figure,
+    CurveSeries, DASHES, InertiaGroup, TorquePanel, inertia_figure, style_name, thousands,
+    torque_figure,
 };
 
 use std::path::Path;
