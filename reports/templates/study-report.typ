@@ -55,7 +55,7 @@
 
 = Study
 #if data.study.description != none [#data.study.description]
-#if data.study.reference != none [ Reproduces: #emph(data.study.reference).]
+#if data.study.reference != none [ Reproduces: #emph(data.study.reference.trim(".", at: end)).]
 
 Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.methods.devices.map(d => d.name + " (" + d.loads_kg.map(l => num(l, digits: 0) + " kg").join(", ") + ")").join(", "); #data.methods.performed repetitions per trial, of which the first #data.methods.analysed valid ones are analysed.
 

@@ -249,6 +249,10 @@ fn ask(
 /// The reference mass at which the reference inertia equals `target`, from a straight line through the
 /// reference inertias (exact for a point-mass dumbbell, whose inertia grows linearly with its mass).
 fn break_even(points: &[(f64, f64)], target: f64) -> Option<f64> {
+    // A device that adds no inertia matches no dumbbell at all.
+    if target <= 0.0 {
+        return None;
+    }
     let (first, last) = (points.first()?, points.last()?);
     let slope = if last.0 > first.0 {
         (last.1 - first.1) / (last.0 - first.0)
@@ -426,5 +430,6 @@ mod tests {
         let m = break_even(&points, 0.21).expect("slope");
         assert!((m - 0.5).abs() < 1e-12, "{m}");
         assert_eq!(break_even(&[], 0.2), None);
+        assert_eq!(break_even(&points, 0.0), None, "a massless band");
     }
 }
