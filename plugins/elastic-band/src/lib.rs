@@ -19,7 +19,8 @@ mod rig;
 mod tests;
 
 use armbench_dynamics::{ForceParts, JointTorques, Segment, two_link_arm};
-use armbench_plugin_api::requests::{SegmentParams, kinematic_columns, torque_columns};
+use armbench_plugin_api::model_reply;
+use armbench_plugin_api::requests::SegmentParams;
 use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
 use nalgebra::Vector2;
 
@@ -140,19 +141,13 @@ impl Model for ElasticBand {
             (None, _) => None,
         };
 
-        let k: Vec<&[f64]> = kinematic_columns::ALL
-            .iter()
-            .map(|n| kinematics.require(n))
-            .collect::<Result<_, _>>()?;
-        let rows = kinematics.rows()?;
-        let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); torque_columns::ALL.len()];
         let mut lengths = [f64::INFINITY, f64::NEG_INFINITY];
-        // One row across six columns: an index reads plainer than six zipped iterators.
-        #[allow(clippy::needless_range_loop)]
-        for i in 0..rows {
-            let q = Vector2::new(k[0][i], k[3][i]);
-            let qd = Vector2::new(k[1][i], k[4][i]);
-            let qdd = Vector2::new(k[2][i], k[5][i]);
+        let mut table = model_reply::per_sample(kinematics, |s| {
+            let (q, qd, qdd) = (
+                Vector2::from(s.q),
+                Vector2::from(s.qd),
+                Vector2::from(s.qdd),
+            );
             // The arm carries its own inertia and weight; the band adds only its pull, and no mass.
             let parts = ForceParts {
                 spring: rig.force(&q),
@@ -163,22 +158,13 @@ impl Model for ElasticBand {
             if length.is_finite() {
                 lengths = [lengths[0].min(length), lengths[1].max(length)];
             }
-            let row = [
-                t.shoulder_total(),
-                t.shoulder[0],
-                t.shoulder[1],
-                t.shoulder[2],
-                t.elbow_total(),
-                t.elbow[0],
-                t.elbow[1],
-                t.elbow[2],
-                arm.inertia_along(&q, &direction),
-                0.0,
-            ];
-            for (column, value) in out.iter_mut().zip(row) {
-                column.push(value);
+            model_reply::Row {
+                shoulder: t.shoulder,
+                elbow: t.elbow,
+                inertia_eff: arm.inertia_along(&q, &direction),
+                inertia_device: 0.0,
             }
-        }
+        })?;
 
         let angles = matching::angles(request.range_deg);
         let peak = motion.map(|motion| matching::band_peak(&rig, motion, &angles));
@@ -194,7 +180,7 @@ impl Model for ElasticBand {
             "peak_at_deg": peak.map(|p| p.at_deg),
             "dumbbell_peak_static_nm": matched.map(|m| m.dumbbell.torque_nm),
             "dumbbell_peak_at_deg": matched.map(|m| m.dumbbell.at_deg),
-            "length_m": (rows > 0 && lengths[0] <= lengths[1]).then_some(lengths),
+            "length_m": (lengths[0] <= lengths[1]).then_some(lengths),
         });
         if let (Some(band), Some(law)) = (band.as_object_mut(), law.as_object()) {
             band.extend(law.clone());
@@ -204,10 +190,7 @@ impl Model for ElasticBand {
             "geometry": self.geometry(request),
             "band": band,
         });
-        let mut table = Table::new().with_meta(meta);
-        for (name, values) in torque_columns::ALL.iter().zip(out) {
-            table.push(*name, values);
-        }
+        table.meta = meta;
         Ok(table)
     }
 }

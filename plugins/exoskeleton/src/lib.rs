@@ -14,7 +14,8 @@ mod printed;
 mod tests;
 
 use armbench_dynamics::{Segment, two_link_arm};
-use armbench_plugin_api::requests::{SegmentParams, kinematic_columns, torque_columns as col};
+use armbench_plugin_api::model_reply;
+use armbench_plugin_api::requests::SegmentParams;
 use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
 use nalgebra::Vector2;
 
@@ -83,18 +84,12 @@ impl Model for Exoskeleton {
         let chain = rig.with_arm(bare.clone(), engaged);
         let params = Params::new(&rig, &request.subject, engaged);
 
-        let mut inputs = Vec::with_capacity(6);
-        for name in kinematic_columns::ALL {
-            inputs.push(kinematics.require(name)?);
-        }
-        let rows = kinematics.rows()?;
-        let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); col::ALL.len()];
-        // One row across six columns: an index reads plainer than six zipped iterators.
-        #[allow(clippy::needless_range_loop)]
-        for i in 0..rows {
-            let q = Vector2::new(inputs[0][i], inputs[3][i]);
-            let qd = Vector2::new(inputs[1][i], inputs[4][i]);
-            let qdd = Vector2::new(inputs[2][i], inputs[5][i]);
+        let mut table = model_reply::per_sample(kinematics, |s| {
+            let (q, qd, qdd) = (
+                Vector2::from(s.q),
+                Vector2::from(s.qd),
+                Vector2::from(s.qdd),
+            );
             let tau = chain.joint_torques(&q, &qd, &qdd);
             let (mut shoulder, mut elbow) = (tau.shoulder, tau.elbow);
             let mut inertia = chain.inertia_along(&q, &direction);
@@ -114,22 +109,13 @@ impl Model for Exoskeleton {
                 inertia = p.inertia;
                 device = p.device_inertia;
             }
-            let row = [
-                shoulder.iter().sum(),
-                shoulder[0],
-                shoulder[1],
-                shoulder[2],
-                elbow.iter().sum(),
-                elbow[0],
-                elbow[1],
-                elbow[2],
-                inertia,
-                device,
-            ];
-            for (column, value) in out.iter_mut().zip(row) {
-                column.push(value);
+            model_reply::Row {
+                shoulder,
+                elbow,
+                inertia_eff: inertia,
+                inertia_device: device,
             }
-        }
+        })?;
 
         let mut geometry = match engaged {
             Some((spec, _)) => rig.describe(spec),
@@ -154,10 +140,7 @@ impl Model for Exoskeleton {
             "geometry": geometry,
             "settings": settings,
         });
-        let mut table = Table::new().with_meta(meta);
-        for (name, values) in col::ALL.iter().zip(out) {
-            table.push(*name, values);
-        }
+        table.meta = meta;
         Ok(table)
     }
 }

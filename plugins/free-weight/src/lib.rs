@@ -6,7 +6,8 @@ mod printed;
 mod tests;
 
 use armbench_dynamics::{HandLoad, Segment, two_link_arm};
-use armbench_plugin_api::requests::{SegmentParams, kinematic_columns, torque_columns as col};
+use armbench_plugin_api::model_reply;
+use armbench_plugin_api::requests::SegmentParams;
 use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
 use nalgebra::Vector2;
 use serde::Deserialize;
@@ -115,18 +116,12 @@ impl Model for FreeWeight {
             Formulation::Printed => Some(Equation::for_movement(&request.movement)?),
         };
         let arm = printed_arm(&upper, &fore);
-        let mut inputs = Vec::with_capacity(6);
-        for name in kinematic_columns::ALL {
-            inputs.push(kinematics.require(name)?);
-        }
-        let rows = kinematics.rows()?;
-        let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); col::ALL.len()];
-        // One row across six columns: an index reads plainer than six zipped iterators.
-        #[allow(clippy::needless_range_loop)]
-        for i in 0..rows {
-            let q = Vector2::new(inputs[0][i], inputs[3][i]);
-            let qd = Vector2::new(inputs[1][i], inputs[4][i]);
-            let qdd = Vector2::new(inputs[2][i], inputs[5][i]);
+        let mut table = model_reply::per_sample(kinematics, |s| {
+            let (q, qd, qdd) = (
+                Vector2::from(s.q),
+                Vector2::from(s.qd),
+                Vector2::from(s.qdd),
+            );
             let tau = chain.joint_torques(&q, &qd, &qdd);
             let (mut shoulder, mut elbow) = (tau.shoulder, tau.elbow);
             let mut inertia = chain.inertia_along(&q, &direction);
@@ -154,30 +149,18 @@ impl Model for FreeWeight {
                 inertia = p.inertia;
                 device = p.load_inertia;
             }
-            let row = [
-                shoulder.iter().sum(),
-                shoulder[0],
-                shoulder[1],
-                shoulder[2],
-                elbow.iter().sum(),
-                elbow[0],
-                elbow[1],
-                elbow[2],
-                inertia,
-                device,
-            ];
-            for (column, value) in out.iter_mut().zip(row) {
-                column.push(value);
+            model_reply::Row {
+                shoulder,
+                elbow,
+                inertia_eff: inertia,
+                inertia_device: device,
             }
-        }
+        })?;
         let formulation = match self.formulation {
             Formulation::Corrected => "corrected",
             Formulation::Printed => "printed",
         };
-        let mut table = Table::new().with_meta(serde_json::json!({ "formulation": formulation }));
-        for (name, values) in col::ALL.iter().zip(out) {
-            table.push(*name, values);
-        }
+        table.meta = serde_json::json!({ "formulation": formulation });
         Ok(table)
     }
 }

@@ -2,6 +2,7 @@
 
 use super::*;
 use armbench_plugin_api::SubjectParams;
+use armbench_plugin_api::requests::{kinematic_columns, torque_columns as col};
 
 /// Table 2, male.
 fn request(load: f64, movement: &str, joint: &str) -> TorqueRequest {

@@ -13,6 +13,7 @@ pub mod abi;
 #[cfg(feature = "host")]
 mod elf;
 mod export;
+pub mod model_reply;
 // The guide lives beside the plugins it describes; included here, its examples run as doc tests.
 #[doc = include_str!("../../../plugins/README.md")]
 pub mod guide {}
