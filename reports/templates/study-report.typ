@@ -204,6 +204,20 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 
 #if data.design.settings.len() > 0 [Where the protocol's settings come from a publication, as the bundled study's come from the paper's Table 3, the lines above test them against the model. The paper's Table 3 cannot be derived from its own data: a column whose slope matches the model's still needs an offset that the paper does not explain, and a column whose slope differs acts as if its spring had another stiffness than the one the paper gives. The model's settings are therefore shown beside the protocol's, not fitted to reproduce them.]
 
+#if data.failures.len() > 0 [
+= Failed trials
+These trials could not be computed; every number above comes from the others.
+#figure(
+  table(
+    columns: 2,
+    align: (left, left),
+    table.header[Trial or step][Error],
+    ..data.failures.map(f => (raw(f.what), text(size: 8pt, f.error))).flatten(),
+  ),
+  caption: [Failures, as the run reported them.],
+)
+]
+
 = Repetition selection
 #figure(
   table(

@@ -80,6 +80,38 @@ fn panics_and_malformed_output_become_errors_naming_plugin_and_trial() {
             err.contains("trial ") && err.contains("/dumbbell/"),
             "{mode}: the trial is not named:\n{err}"
         );
-        assert!(!out.exists(), "{mode}: output left behind");
+        // The 12 exoskeleton trials do not use the bad plugin: they finish, and the report lists the 12 failures.
+        assert!(
+            err.contains("12 of 24 trials failed; the report at"),
+            "{mode}: {err}"
+        );
+        let data: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(out.join("data.json")).expect("the others are reported"),
+        )
+        .expect("json");
+        let failed: Vec<&str> = data["failures"]
+            .as_array()
+            .expect("failures")
+            .iter()
+            .filter_map(|f| f["what"].as_str())
+            .filter(|w| w.contains("/dumbbell/"))
+            .collect();
+        assert_eq!(failed.len(), 12, "{mode}: {failed:?}");
+        assert_eq!(data["study"]["trials"], 24);
+
+        let strict = dir.path().join(format!("strict-{mode}"));
+        let o = armbench(&[
+            "run",
+            protocol.to_str().expect("utf-8"),
+            "--out",
+            strict.to_str().expect("utf-8"),
+            "--stop-on-error",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{mode}");
+        assert!(stderr(&o).contains("nothing was written"), "{mode}");
+        assert!(
+            !strict.exists(),
+            "{mode}: --stop-on-error left output behind"
+        );
     }
 }

@@ -133,6 +133,7 @@ pub fn run(
     plugin_dirs: &[PathBuf],
     jobs: Option<usize>,
     export: &[Export],
+    stop_on_error: bool,
 ) -> Result<(), ExitCode> {
     let started = Instant::now();
     let (study, text) = load(protocol)?;
@@ -146,17 +147,40 @@ pub fn run(
             diagnostics::plain(format!("cannot start the worker threads: {e}"));
             ExitCode::from(FAILED)
         })?;
-    let outcomes = pool
-        .install(|| {
-            let options = armbench_core::trial::RunOptions {
-                keep_series: export.contains(&Export::Opensim),
-            };
-            study::run(&study, &plugins, options, &|_| {})
+    let results = pool.install(|| {
+        let options = armbench_core::trial::RunOptions {
+            keep_series: export.contains(&Export::Opensim),
+        };
+        study::run(&study, &plugins, options, &|_| {})
+    });
+    let mut outcomes = Vec::new();
+    let mut trial_errors = Vec::new();
+    for r in results {
+        match r {
+            Ok(o) => outcomes.push(o),
+            Err(e) => trial_errors.push(e),
+        }
+    }
+    // A study with some failed trials still reports the rest, unless the user asked to stop; with none left
+    // there is nothing to report.
+    if !trial_errors.is_empty() && (stop_on_error || outcomes.is_empty()) {
+        for e in &trial_errors {
+            diagnostics::plain(e);
+        }
+        diagnostics::plain(format!(
+            "{} of {} trials failed; nothing was written",
+            trial_errors.len(),
+            study.trials.len()
+        ));
+        return Err(ExitCode::from(FAILED));
+    }
+    let mut failures: Vec<armbench_report::FailureEntry> = trial_errors
+        .iter()
+        .map(|e| armbench_report::FailureEntry {
+            what: e.trial_id().to_string(),
+            error: e.to_string(),
         })
-        .map_err(|e| {
-            diagnostics::plain(&e);
-            ExitCode::from(FAILED)
-        })?;
+        .collect();
     let computed = started.elapsed();
     let failed = |what: &str, e: &dyn std::fmt::Display| {
         diagnostics::plain(format!("{what}: {e}"));
@@ -175,10 +199,22 @@ pub fn run(
         export_opensim(&study, &outcomes, staged.dir())
             .map_err(|e| failed("exporting for OpenSim", &e))?;
     }
-    let design = armbench_core::design::analyse(&study, &plugins)
-        .map_err(|e| failed("the design analysis", &e))?;
-    let (data, figures) = report_data::build(&study, &plugins, &outcomes, &tables, &design)
-        .map_err(|e| failed("preparing the report", &e))?;
+    let design = match armbench_core::design::analyse(&study, &plugins) {
+        Ok(design) => design,
+        Err(e) if !failures.is_empty() && !stop_on_error => {
+            // The plugin that failed the trials usually fails here too; the report says so instead of vanishing.
+            failures.push(armbench_report::FailureEntry {
+                what: "design analysis".into(),
+                error: e.clone(),
+            });
+            armbench_core::design::Design::empty(&study.devices[study.reference_device].id)
+        }
+        Err(e) => return Err(failed("the design analysis", &e)),
+    };
+    let failed_count = failures.len();
+    let (data, figures) =
+        report_data::build(&study, &plugins, &outcomes, &tables, &design, failures)
+            .map_err(|e| failed("preparing the report", &e))?;
     armbench_report::render(staged.dir(), &data, &figures)
         .map_err(|e| failed("rendering the report", &e))?;
     let written = staged
@@ -188,6 +224,19 @@ pub fn run(
         for w in &o.warnings {
             eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
         }
+    }
+    if failed_count > 0 {
+        for e in &trial_errors {
+            diagnostics::plain(e);
+        }
+        diagnostics::plain(format!(
+            "{} of {} trials failed; the report at {} covers the other {} and lists the failures",
+            trial_errors.len(),
+            study.trials.len(),
+            written.join("report.pdf").display(),
+            outcomes.len()
+        ));
+        return Err(ExitCode::from(FAILED));
     }
     outln!(
         "{} trials in {:.2} s (report {:.2} s): {}",

@@ -67,6 +67,10 @@ enum Command {
         /// Also write each trial for another tool: `opensim` writes its angles as .mot and torques as .sto.
         #[arg(long, value_enum)]
         export: Vec<commands::Export>,
+        /// Stop at a failing trial and write nothing. By default the other trials finish, the report lists the
+        /// failures, and the exit code is 1.
+        #[arg(long)]
+        stop_on_error: bool,
     },
     /// Validate a protocol completely: fields, references, values and plugins, without running it.
     Check {
@@ -149,7 +153,8 @@ fn main() -> ExitCode {
             plugin_dirs,
             jobs,
             export,
-        } => commands::run(&protocol, out, &plugin_dirs, jobs, &export),
+            stop_on_error,
+        } => commands::run(&protocol, out, &plugin_dirs, jobs, &export, stop_on_error),
         Command::Check {
             protocol,
             plugin_dirs,

@@ -164,6 +164,7 @@ pub fn build(
     outcomes: &[TrialOutcome],
     tables: &StudyTables,
     design: &Design,
+    failures: Vec<FailureEntry>,
 ) -> Result<(ReportData, Figures), String> {
     let rows = tables.summary_rows().map_err(|e| e.to_string())?;
     let summary: Vec<SummaryEntry> = rows
@@ -377,6 +378,7 @@ pub fn build(
         findings,
         comparison: crate::report_design::comparison(study, tables)?,
         design: crate::report_design::design(study, design),
+        failures,
     };
     let mut figures = figures;
     let mut data = data;

@@ -94,6 +94,18 @@ pub struct Design {
 }
 
 impl Design {
+    /// A design with nothing in it, for a report whose analysis could not run.
+    pub fn empty(reference_device: &str) -> Self {
+        Design {
+            reference_device: reference_device.to_string(),
+            inertia: Vec::new(),
+            constraints: Vec::new(),
+            settings: Vec::new(),
+            devices: Vec::new(),
+            errata: Vec::new(),
+        }
+    }
+
     /// Settings whose fitted value lies outside what the hardware allows.
     pub fn infeasible(&self) -> impl Iterator<Item = &SettingRow> {
         self.settings.iter().filter(|s| !s.report.feasible)

@@ -90,13 +90,14 @@ impl<'r> StudyPlugins<'r> {
     }
 }
 
-/// Runs every trial; the outcomes come back in plan order. Stops at the first failing trial.
+/// Runs every trial; the results come back in plan order, one per trial. A failing trial does not stop the
+/// others: the caller decides what a failure means for the study.
 pub fn run(
     study: &Study,
     plugins: &StudyPlugins,
     options: RunOptions,
     on_done: &(dyn Fn(&str) + Sync),
-) -> Result<Vec<TrialOutcome>, TrialError> {
+) -> Vec<Result<TrialOutcome, TrialError>> {
     study
         .trials
         .par_iter()

@@ -112,6 +112,17 @@ pub struct TrialOutcome {
     pub series: Option<TrialSeries>,
 }
 
+impl TrialError {
+    /// The id of the trial that failed.
+    pub fn trial_id(&self) -> &str {
+        match self {
+            TrialError::Plugin { trial, .. }
+            | TrialError::Output { trial, .. }
+            | TrialError::Data { trial, .. } => trial,
+        }
+    }
+}
+
 fn data(trial: &Trial, message: impl Into<String>) -> TrialError {
     TrialError::Data {
         trial: trial.id.clone(),

@@ -18,6 +18,15 @@ pub struct ReportData {
     pub findings: Vec<String>,
     pub comparison: Comparison,
     pub design: DesignSection,
+    /// Trials (or steps) that failed while the rest of the study went on.
+    pub failures: Vec<FailureEntry>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FailureEntry {
+    /// The trial id, or the step (e.g. `design analysis`).
+    pub what: String,
+    pub error: String,
 }
 
 impl ReportData {
