@@ -77,3 +77,40 @@ pub fn line_of(path: &Path, needle: &str) -> usize {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// Reading a run's tables, for the tests that check them.
+pub mod tables {
+    use std::path::Path;
+
+    use polars::prelude::*;
+
+    /// `tables/NAME.parquet` of an output folder.
+    pub fn read(out: &Path, table: &str) -> DataFrame {
+        let file = std::fs::File::open(out.join("tables").join(format!("{table}.parquet")))
+            .expect("table");
+        ParquetReader::new(file).finish().expect("parquet")
+    }
+
+    /// A numeric column as f64, NaN where it is null.
+    pub fn f64s(df: &DataFrame, name: &str) -> Vec<f64> {
+        df.column(name)
+            .expect(name)
+            .cast(&DataType::Float64)
+            .expect("f64")
+            .f64()
+            .expect("f64")
+            .iter()
+            .map(|v| v.unwrap_or(f64::NAN))
+            .collect()
+    }
+
+    pub fn strs(df: &DataFrame, name: &str) -> Vec<String> {
+        df.column(name)
+            .expect(name)
+            .str()
+            .expect("str")
+            .iter()
+            .map(|v| v.unwrap_or_default().to_string())
+            .collect()
+    }
+}

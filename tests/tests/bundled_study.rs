@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+use armbench_e2e::tables::{f64s, read, strs};
 use armbench_e2e::{armbench, bundled, stderr, variant};
-use polars::prelude::*;
 
 const G: f64 = 9.81;
 
@@ -51,32 +51,6 @@ fn bundled_run() -> &'static PathBuf {
         run_into(&bundled(), &out);
         out
     })
-}
-
-fn read(out: &std::path::Path, table: &str) -> DataFrame {
-    let file =
-        std::fs::File::open(out.join("tables").join(format!("{table}.parquet"))).expect("table");
-    ParquetReader::new(file).finish().expect("parquet")
-}
-
-fn f64s(df: &DataFrame, name: &str) -> Vec<f64> {
-    df.column(name)
-        .expect(name)
-        .f64()
-        .expect("f64")
-        .iter()
-        .map(|v| v.unwrap_or(f64::NAN))
-        .collect()
-}
-
-fn strs(df: &DataFrame, name: &str) -> Vec<String> {
-    df.column(name)
-        .expect(name)
-        .str()
-        .expect("str")
-        .iter()
-        .map(|v| v.unwrap_or_default().to_string())
-        .collect()
 }
 
 #[test]

@@ -1,8 +1,8 @@
 //! The example protocols of the plugins written from the template, run by the real binary: each writes its report,
 //! and what their descriptions say of the numbers holds.
 
+use armbench_e2e::tables::{f64s, read, strs};
 use armbench_e2e::{armbench, root, stderr};
-use polars::prelude::*;
 
 const G: f64 = 9.81;
 
@@ -18,32 +18,6 @@ fn run(example: &str) -> std::path::PathBuf {
     assert!(o.status.success(), "{example}: {}", stderr(&o));
     assert!(out.join("report.pdf").is_file(), "{example}: no report");
     out
-}
-
-fn read(out: &std::path::Path, table: &str) -> DataFrame {
-    let file =
-        std::fs::File::open(out.join("tables").join(format!("{table}.parquet"))).expect("table");
-    ParquetReader::new(file).finish().expect("parquet")
-}
-
-fn f64s(df: &DataFrame, name: &str) -> Vec<f64> {
-    df.column(name)
-        .expect(name)
-        .f64()
-        .expect("f64")
-        .iter()
-        .map(|v| v.unwrap_or(f64::NAN))
-        .collect()
-}
-
-fn strs(df: &DataFrame, name: &str) -> Vec<String> {
-    df.column(name)
-        .expect(name)
-        .str()
-        .expect("str")
-        .iter()
-        .map(|v| v.unwrap_or_default().to_string())
-        .collect()
 }
 
 #[test]

@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use armbench_e2e::tables::{f64s, read, strs};
 use armbench_e2e::{armbench, bundled, root, stderr};
-use polars::prelude::*;
 use serde_json::Value;
 
 fn csv_fixture(name: &str) -> PathBuf {
@@ -100,34 +100,6 @@ fn run(protocol: &Path, out: &Path) -> std::process::Output {
         "--out",
         out.to_str().expect("utf-8"),
     ])
-}
-
-fn read(out: &Path, table: &str) -> DataFrame {
-    let file =
-        std::fs::File::open(out.join("tables").join(format!("{table}.parquet"))).expect("table");
-    ParquetReader::new(file).finish().expect("parquet")
-}
-
-fn f64s(df: &DataFrame, name: &str) -> Vec<f64> {
-    df.column(name)
-        .expect("column")
-        .cast(&DataType::Float64)
-        .expect("f64")
-        .f64()
-        .expect("f64")
-        .iter()
-        .map(|v| v.unwrap_or(f64::NAN))
-        .collect()
-}
-
-fn strs(df: &DataFrame, name: &str) -> Vec<String> {
-    df.column(name)
-        .expect("column")
-        .str()
-        .expect("str")
-        .iter()
-        .map(|v| v.unwrap_or_default().to_string())
-        .collect()
 }
 
 #[test]
