@@ -78,7 +78,7 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 
 *Processing.* Marker gaps up to #num(data.methods.max_gap_s) s are filled with a cubic through two valid samples either side; longer gaps leave their samples missing and invalidate the repetitions they touch. Every marker coordinate is low-pass filtered with a zero-lag Butterworth filter of overall order #data.methods.filter_order (forward and backward passes, each designed at $f_c \/ 0.802$ for order 4 so the combined response is −3 dB at $f_c$, ends padded by odd reflection). Cutoff: #data.methods.cutoff. Angles are differentiated after filtering, by central differences. Gravity $g = #num(data.methods.gravity) "m/s"^2$.
 
-*Repetitions.* Repetitions are cycles of the driving coordinate above 25 % of the target range. Onset and offset are where the angle is within 2 % of the rep's range of its resting value; lift runs from onset to the top, lower from the top to offset. A rep is valid when it covers at least #num(100 * data.methods.min_range_fraction, digits: 0) % of the target range, lifts in #num(data.methods.lift_s.at(0), digits: 1)–#num(data.methods.lift_s.at(1), digits: 1) s, lowers in #num(data.methods.lower_s.at(0), digits: 1)–#num(data.methods.lower_s.at(1), digits: 1) s and has no missing samples. The first #data.methods.analysed valid reps are used, falling back to later reps when an early one is invalid. Each rep is time-normalised to #data.methods.normalise_points points.
+*Repetitions.* Repetitions are cycles of the driving coordinate above 25 % of the target range. Onset and offset are where the angle is within 2 % of the rep's range of its resting value; lift runs from onset to the top, lower from the top to offset. A rep is valid when it covers at least #num(100 * data.methods.min_range_fraction, digits: 0) % of the target range, lifts in #num(data.methods.lift_s.at(0), digits: 1)–#num(data.methods.lift_s.at(1), digits: 1) s, lowers in #num(data.methods.lower_s.at(0), digits: 1)–#num(data.methods.lower_s.at(1), digits: 1) s and has no missing samples. The first #data.methods.analysed valid reps are used, falling back to later reps when an early one is invalid. Each rep is time-normalised to #data.methods.normalise_points points. #for e in data.methods.exercises.filter(e => e.own_validity != none) [The #e.name sets its own rules: #e.own_validity. ]
 
 #figure(
   table(
@@ -234,13 +234,23 @@ These trials could not be computed; every number above comes from the others.
 / Protocol: #raw(data.provenance.protocol_file)
 / SHA-256: #raw(data.provenance.protocol_sha256)
 / Generated: #data.provenance.date by armbench #data.provenance.armbench_version
+#if data.provenance.manifest != none {
+  let m = data.provenance.manifest
+  [/ Run: #m.created, as #raw(m.command)
+  / Host code: #raw(m.host)
+  / Capture files: #m.inputs
+  ]
+  for f in m.device_files [/ Device file: #raw(f.path), SHA-256 #raw(f.sha256.slice(0, 16))…
+  ]
+  [The output folder's `manifest.json` lists every input, plugin and output with its SHA-256 and size, and the protocol as resolved; `armbench verify` checks them again.]
+}
 
 #figure(
   table(
-    columns: 5,
-    align: (left, left, left, right, left),
-    table.header[Kind][Plugin][Version][ABI][Library],
-    ..data.provenance.plugins.map(p => (p.kind, p.name, p.version, str(p.abi), text(size: 7pt, raw(p.file)))).flatten(),
+    columns: 6,
+    align: (left, left, left, right, left, left),
+    table.header[Kind][Plugin][Version][ABI][Library][SHA-256],
+    ..data.provenance.plugins.map(p => (p.kind, p.name, p.version, str(p.abi), text(size: 7pt, raw(p.file)), text(size: 7pt, raw(if p.sha256 == "" { "–" } else { p.sha256.slice(0, 16) + "…" })))).flatten(),
   ),
   caption: [Plugins used.],
 )

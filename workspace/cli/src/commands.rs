@@ -2,25 +2,22 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::time::Instant;
 
 use armbench_core::output::Staged;
 use armbench_core::plan::{Study, load_study};
 use armbench_core::plugins::{Registry, search_path};
 use armbench_core::protocol::RawProtocol;
-use armbench_core::study::{self, StudyPlugins};
-use armbench_core::tables;
+use armbench_core::study::StudyPlugins;
 
 use crate::design_output;
 use crate::diagnostics;
-use crate::report_data;
 
 /// Exit code for input the user must fix (protocol, plugins, configuration).
-const BAD_INPUT: u8 = 2;
+pub(crate) const BAD_INPUT: u8 = 2;
 /// Exit code for a failure while running.
-const FAILED: u8 = 1;
+pub(crate) const FAILED: u8 = 1;
 
-fn load(protocol: &Path) -> Result<(Study, String), ExitCode> {
+pub(crate) fn load(protocol: &Path) -> Result<(Study, String), ExitCode> {
     let study = load_study(protocol).map_err(|e| {
         diagnostics::protocol(&e);
         ExitCode::from(BAD_INPUT)
@@ -29,14 +26,14 @@ fn load(protocol: &Path) -> Result<(Study, String), ExitCode> {
     Ok((study, text))
 }
 
-fn registry(study: &Study, given: &[PathBuf]) -> Registry {
+pub(crate) fn registry(study: &Study, given: &[PathBuf]) -> Registry {
     let mut dirs = given.to_vec();
     dirs.extend(study.plugin_dirs.iter().cloned());
     Registry::discover(&search_path(&dirs))
 }
 
 /// Finds and configures every plugin the study names; reports every problem at its protocol field.
-fn prepare<'r>(
+pub(crate) fn prepare<'r>(
     study: &Study,
     text: &str,
     registry: &'r Registry,
@@ -80,170 +77,6 @@ pub fn check(protocol: &Path, plugin_dirs: &[PathBuf]) -> Result<(), ExitCode> {
         study.devices.len(),
         study.trials.len(),
         names.join(", "),
-    );
-    Ok(())
-}
-
-fn default_out(study: &Study) -> PathBuf {
-    study
-        .out_dir
-        .clone()
-        .unwrap_or_else(|| Path::new("reports").join("out").join(&study.id))
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Export {
-    Opensim,
-}
-
-/// One `.mot` and one `.sto` per trial under `opensim/`, named by the trial id with `/` as `_`.
-fn export_opensim(
-    study: &Study,
-    outcomes: &[armbench_core::trial::TrialOutcome],
-    dir: &Path,
-) -> Result<(), String> {
-    use std::io::Write;
-    let dir = dir.join("opensim");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    for o in outcomes {
-        let Some(series) = &o.series else { continue };
-        let name = study.trials[o.trial].id.replace('/', "_");
-        for (ext, write) in [
-            (
-                "mot",
-                armbench_core::opensim::write_mot as fn(&mut _, &str, &_) -> _,
-            ),
-            ("sto", armbench_core::opensim::write_sto),
-        ] {
-            let path = armbench_core::output::inside(&dir, Path::new(&format!("{name}.{ext}")))
-                .map_err(|e| e.to_string())?;
-            let fail = |e: std::io::Error| format!("{}: {e}", path.display());
-            let mut out = std::io::BufWriter::new(std::fs::File::create(&path).map_err(fail)?);
-            write(&mut out, &name, series)
-                .and_then(|()| out.flush())
-                .map_err(fail)?;
-        }
-    }
-    Ok(())
-}
-
-pub fn run(
-    protocol: &Path,
-    out: Option<PathBuf>,
-    plugin_dirs: &[PathBuf],
-    jobs: Option<usize>,
-    export: &[Export],
-    stop_on_error: bool,
-) -> Result<(), ExitCode> {
-    let started = Instant::now();
-    let (study, text) = load(protocol)?;
-    let registry = registry(&study, plugin_dirs);
-    let plugins = prepare(&study, &text, &registry)?;
-    let out = out.unwrap_or_else(|| default_out(&study));
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.unwrap_or(0))
-        .build()
-        .map_err(|e| {
-            diagnostics::plain(format!("cannot start the worker threads: {e}"));
-            ExitCode::from(FAILED)
-        })?;
-    let results = pool.install(|| {
-        let options = armbench_core::trial::RunOptions {
-            keep_series: export.contains(&Export::Opensim),
-        };
-        study::run(&study, &plugins, options, &|_| {})
-    });
-    let mut outcomes = Vec::new();
-    let mut trial_errors = Vec::new();
-    for r in results {
-        match r {
-            Ok(o) => outcomes.push(o),
-            Err(e) => trial_errors.push(e),
-        }
-    }
-    // A study with some failed trials still reports the rest, unless the user asked to stop; with none left
-    // there is nothing to report.
-    if !trial_errors.is_empty() && (stop_on_error || outcomes.is_empty()) {
-        for e in &trial_errors {
-            diagnostics::plain(e);
-        }
-        diagnostics::plain(format!(
-            "{} of {} trials failed; nothing was written",
-            trial_errors.len(),
-            study.trials.len()
-        ));
-        return Err(ExitCode::from(FAILED));
-    }
-    let mut failures: Vec<armbench_report::FailureEntry> = trial_errors
-        .iter()
-        .map(|e| armbench_report::FailureEntry {
-            what: e.trial_id().to_string(),
-            error: e.to_string(),
-        })
-        .collect();
-    let computed = started.elapsed();
-    let failed = |what: &str, e: &dyn std::fmt::Display| {
-        diagnostics::plain(format!("{what}: {e}"));
-        ExitCode::from(FAILED)
-    };
-    let mut tables =
-        tables::build(&study, &outcomes).map_err(|e| failed("building the tables", &e))?;
-    let staged = Staged::new(&out).map_err(|e| failed("preparing the output folder", &e))?;
-    let table_dir = staged.dir().join("tables");
-    std::fs::create_dir_all(&table_dir)
-        .map_err(|e| failed(&table_dir.display().to_string(), &e))?;
-    tables
-        .write(&table_dir)
-        .map_err(|e| failed("writing the tables", &e))?;
-    if export.contains(&Export::Opensim) {
-        export_opensim(&study, &outcomes, staged.dir())
-            .map_err(|e| failed("exporting for OpenSim", &e))?;
-    }
-    let design = match armbench_core::design::analyse(&study, &plugins) {
-        Ok(design) => design,
-        Err(e) if !failures.is_empty() && !stop_on_error => {
-            // The plugin that failed the trials usually fails here too; the report says so instead of vanishing.
-            failures.push(armbench_report::FailureEntry {
-                what: "design analysis".into(),
-                error: e.clone(),
-            });
-            armbench_core::design::Design::empty(&study.devices[study.reference_device].id)
-        }
-        Err(e) => return Err(failed("the design analysis", &e)),
-    };
-    let failed_count = failures.len();
-    let (data, figures) =
-        report_data::build(&study, &plugins, &outcomes, &tables, &design, failures)
-            .map_err(|e| failed("preparing the report", &e))?;
-    armbench_report::render(staged.dir(), &data, &figures)
-        .map_err(|e| failed("rendering the report", &e))?;
-    let written = staged
-        .commit()
-        .map_err(|e| failed("finishing the output folder", &e))?;
-    for o in &outcomes {
-        for w in &o.warnings {
-            eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
-        }
-    }
-    if failed_count > 0 {
-        for e in &trial_errors {
-            diagnostics::plain(e);
-        }
-        diagnostics::plain(format!(
-            "{} of {} trials failed; the report at {} covers the other {} and lists the failures",
-            trial_errors.len(),
-            study.trials.len(),
-            written.join("report.pdf").display(),
-            outcomes.len()
-        ));
-        return Err(ExitCode::from(FAILED));
-    }
-    outln!(
-        "{} trials in {:.2} s (report {:.2} s): {}",
-        outcomes.len(),
-        computed.as_secs_f64(),
-        (started.elapsed() - computed).as_secs_f64(),
-        written.join("report.pdf").display()
     );
     Ok(())
 }
@@ -348,6 +181,30 @@ pub fn simulate(protocol: &Path, out: &Path, plugin_dirs: &[PathBuf]) -> Result<
         "{n} trials written as Nexus CSV with {}: run them with `source: {{ plugin: vicon-csv, trials_table: {} }}`",
         written.join("trials.csv").display(),
         written.join("trials.csv").display()
+    );
+    Ok(())
+}
+
+pub fn init(dir: &Path) -> Result<(), ExitCode> {
+    let schema =
+        serde_json::to_string_pretty(&schemars::schema_for!(RawProtocol)).map_err(|e| {
+            diagnostics::plain(format!("cannot encode the schema: {e}"));
+            ExitCode::from(FAILED)
+        })?;
+    let written = crate::init::init(dir, &format!("{schema}\n")).map_err(|e| {
+        diagnostics::plain(e);
+        ExitCode::from(BAD_INPUT)
+    })?;
+    outln!(
+        "started a study in {}: {}. Next: armbench run {}",
+        dir.display(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .filter(|p| !p.ends_with(".gitkeep"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        dir.join("protocol.yaml").display()
     );
     Ok(())
 }

@@ -1,8 +1,7 @@
-//! Today's date in UTC without a date library, or `SOURCE_DATE_EPOCH` for reproducible reports.
+//! Today's date and time in UTC without a date library, or `SOURCE_DATE_EPOCH` for reproducible reports.
 
-/// YYYY-MM-DD.
-pub fn today() -> String {
-    let seconds = std::env::var("SOURCE_DATE_EPOCH")
+fn now_seconds() -> i64 {
+    std::env::var("SOURCE_DATE_EPOCH")
         .ok()
         .and_then(|v| v.parse::<i64>().ok())
         .unwrap_or_else(|| {
@@ -10,9 +9,26 @@ pub fn today() -> String {
                 .duration_since(std::time::UNIX_EPOCH)
                 .map(|d| d.as_secs() as i64)
                 .unwrap_or(0)
-        });
-    let (y, m, d) = civil_from_days(seconds.div_euclid(86_400));
+        })
+}
+
+/// YYYY-MM-DD.
+pub fn today() -> String {
+    let (y, m, d) = civil_from_days(now_seconds().div_euclid(86_400));
     format!("{y:04}-{m:02}-{d:02}")
+}
+
+/// YYYY-MM-DDTHH:MM:SSZ (RFC 3339, UTC).
+pub fn now() -> String {
+    let seconds = now_seconds();
+    let (y, m, d) = civil_from_days(seconds.div_euclid(86_400));
+    let s = seconds.rem_euclid(86_400);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        s / 3600,
+        s / 60 % 60,
+        s % 60
+    )
 }
 
 /// Howard Hinnant's days-to-civil algorithm (proleptic Gregorian).

@@ -29,10 +29,17 @@ mod commands;
 mod date;
 mod design_output;
 mod diagnostics;
+mod export;
+mod init;
 mod inspect_output;
+mod progress;
+mod provenance;
 mod report_data;
 mod report_design;
+mod run;
 mod scaffold;
+mod status;
+mod verify;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -66,12 +73,54 @@ enum Command {
         jobs: Option<usize>,
         /// Also write each trial for another tool: `opensim` writes its angles as .mot and torques as .sto.
         #[arg(long, value_enum)]
-        export: Vec<commands::Export>,
+        export: Vec<run::Export>,
         /// Stop at a failing trial and write nothing. By default the other trials finish, the report lists the
         /// failures, and the exit code is 1.
         #[arg(long)]
         stop_on_error: bool,
+        /// Recompute every trial and rewrite every output, whatever the cache holds.
+        #[arg(long)]
+        force: bool,
+        /// No progress bar and no summary line; warnings and errors still go to standard error.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Compute only the I-th of N disjoint slices of the trials into the cache (e.g. one task of a Slurm
+        /// job array), writing no report; `armbench merge` then builds the outputs from every shard.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<run::Shard>,
     },
+    /// Build the tables, report and manifest from the cache that `run --shard` filled, computing nothing. Fails,
+    /// writing nothing, while a trial has no result.
+    Merge {
+        protocol: PathBuf,
+        /// The output folder the shards were given (default as for `run`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// The trial matrix and where each trial stands: missing (no capture file yet), present, processed, stale
+    /// (its input, protocol part, plugins or armbench changed since) or failed, with counts per subject and
+    /// condition and what is still to capture.
+    #[command(visible_alias = "status")]
+    Plan {
+        protocol: PathBuf,
+        /// The output folder whose cache to compare with (default as for `run`).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[arg(long = "plugin-dir")]
+        plugin_dirs: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value = "text")]
+        format: status::Format,
+    },
+    /// Re-hash everything an output folder's manifest names (protocol, device files, plugins, capture files and
+    /// the outputs themselves) and say whether the report still matches. Exits 1 when anything differs.
+    Verify { out: PathBuf },
+    /// Start a study in a new folder: a protocol to edit (from the bundled one), its schema, a data folder per
+    /// subject, a .gitignore for outputs and a short README.
+    Init { dir: PathBuf },
     /// Validate a protocol completely: fields, references, values and plugins, without running it.
     Check {
         protocol: PathBuf,
@@ -154,11 +203,48 @@ fn main() -> ExitCode {
             jobs,
             export,
             stop_on_error,
-        } => commands::run(&protocol, out, &plugin_dirs, jobs, &export, stop_on_error),
+            force,
+            quiet,
+            shard,
+        } => run::execute(run::RunArgs {
+            protocol: &protocol,
+            out,
+            plugin_dirs: &plugin_dirs,
+            jobs,
+            export: &export,
+            stop_on_error,
+            force,
+            quiet,
+            job: shard.map_or(run::Job::Run, run::Job::Shard),
+        }),
+        Command::Merge {
+            protocol,
+            out,
+            plugin_dirs,
+            quiet,
+        } => run::execute(run::RunArgs {
+            protocol: &protocol,
+            out,
+            plugin_dirs: &plugin_dirs,
+            jobs: None,
+            export: &[],
+            stop_on_error: false,
+            force: false,
+            quiet,
+            job: run::Job::Merge,
+        }),
         Command::Check {
             protocol,
             plugin_dirs,
         } => commands::check(&protocol, &plugin_dirs),
+        Command::Plan {
+            protocol,
+            out,
+            plugin_dirs,
+            format,
+        } => status::plan(&protocol, out, &plugin_dirs, format),
+        Command::Verify { out } => verify::verify(&out),
+        Command::Init { dir } => commands::init(&dir),
         Command::Design {
             protocol,
             plugin_dirs,

@@ -302,6 +302,7 @@ pub fn build(
                     .file_name()
                     .map(|f| f.to_string_lossy().into_owned())
                     .unwrap_or_default(),
+                sha256: String::new(),
             });
         }
     }
@@ -322,6 +323,7 @@ pub fn build(
             protocol_sha256: study.protocol_sha256.clone(),
             date: crate::date::today(),
             plugins: plugin_entries,
+            manifest: None,
         },
         subjects: study
             .subjects
@@ -358,6 +360,7 @@ pub fn build(
                     range_deg: e.range_deg,
                     lift_s: e.lift_s,
                     lower_s: e.lower_s,
+                    own_validity: own_validity(&study.validity, &e.validity),
                 })
                 .collect(),
             devices: study
@@ -399,4 +402,30 @@ pub fn build(
     });
     figures.push((name, svg));
     Ok((data, figures))
+}
+
+/// How an exercise's validity rules differ from the study's, in the methods' words.
+fn own_validity(
+    study: &armbench_core::plan::Validity,
+    own: &armbench_core::plan::Validity,
+) -> Option<String> {
+    let mut parts = Vec::new();
+    if own.min_range_fraction != study.min_range_fraction {
+        parts.push(format!(
+            "at least {:.0} % of the target range",
+            100.0 * own.min_range_fraction
+        ));
+    }
+    for (what, s, o) in [
+        ("lifts in", study.lift_s, own.lift_s),
+        ("lowers in", study.lower_s, own.lower_s),
+    ] {
+        if o != s {
+            parts.push(format!("{what} {:.1}–{:.1} s", o[0], o[1]));
+        }
+    }
+    if own.max_gap_s != study.max_gap_s {
+        parts.push(format!("gaps filled up to {} s", own.max_gap_s));
+    }
+    (!parts.is_empty()).then(|| parts.join(", "))
 }

@@ -3,9 +3,14 @@
 //! Functional core, imperative shell: everything here returns values or typed errors. Nothing prints.
 
 pub mod anthropometry;
+pub mod cache;
 pub mod comparison;
 pub mod design;
+pub mod fingerprint;
+pub mod incremental;
 pub mod inspect;
+pub mod lock;
+pub mod manifest;
 pub mod nexus_csv;
 pub mod opensim;
 pub mod output;

@@ -1,5 +1,7 @@
-//! Atomic output folders: everything is written into a hidden staging folder beside the target, and the
-//! target appears only when the whole run succeeded. A failed run leaves no folder behind.
+//! Atomic outputs. A folder is written into a hidden staging folder and swapped with the target in one
+//! `rename` only when the whole run succeeded, so the target is at every moment either the old folder or the
+//! new one, whole, even if the process is killed. A failed run leaves no folder behind. Single files are
+//! written beside their place and renamed over it.
 
 use std::path::{Path, PathBuf};
 
@@ -39,6 +41,45 @@ pub fn inside(dir: &Path, rel: &Path) -> Result<PathBuf, OutputError> {
     Ok(dir.join(rel))
 }
 
+/// Writes `bytes` to `path` through a temporary file in the same folder, renamed over `path`: a reader, or a
+/// later run after a crash, sees the old file or the new one, never a part.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let temporary = path.with_file_name(format!(
+        ".{name}.tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let written =
+        std::fs::write(&temporary, bytes).and_then(|()| std::fs::rename(&temporary, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    written
+}
+
+/// Swaps two paths in one step where the system can (Linux `renameat2(RENAME_EXCHANGE)`); `Ok(false)` when
+/// it cannot, and the caller falls back to two renames.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<bool> {
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
+        Ok(()) => Ok(true),
+        Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => Ok(false),
+        Err(e) => Err(e.into()),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<bool> {
+    Ok(false)
+}
+
 pub struct Staged {
     target: PathBuf,
     staging: PathBuf,
@@ -46,7 +87,27 @@ pub struct Staged {
 }
 
 impl Staged {
+    /// Stages beside the target, as `.NAME.partial-PID`.
     pub fn new(target: &Path) -> Result<Self, OutputError> {
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = target
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "out".into());
+        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        Self::at(target, staging)
+    }
+
+    /// Stages in `work` (on the target's file system), as `staging-PID`. Whoever holds `work`'s lock may remove
+    /// every `staging-*` there, the leftovers of killed runs: [`remove_leftovers`].
+    pub fn within(target: &Path, work: &Path) -> Result<Self, OutputError> {
+        Self::at(target, work.join(format!("staging-{}", std::process::id())))
+    }
+
+    fn at(target: &Path, staging: PathBuf) -> Result<Self, OutputError> {
         if target.exists() && !target.join(MARKER).exists() {
             let empty = std::fs::read_dir(target)
                 .map_err(io(target))?
@@ -61,11 +122,6 @@ impl Staged {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         std::fs::create_dir_all(parent).map_err(io(parent))?;
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "out".into());
-        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if staging.exists() {
             std::fs::remove_dir_all(&staging).map_err(io(&staging))?;
         }
@@ -86,14 +142,47 @@ impl Staged {
         &self.target
     }
 
-    /// Replaces the target with the staged folder.
+    /// Replaces the target with the staged folder. The old folder is gone only once the new one is in place.
     pub fn commit(mut self) -> Result<PathBuf, OutputError> {
-        if self.target.exists() {
-            std::fs::remove_dir_all(&self.target).map_err(io(&self.target))?;
+        if !self.target.exists() {
+            std::fs::rename(&self.staging, &self.target).map_err(io(&self.target))?;
+        } else if exchange(&self.staging, &self.target).map_err(io(&self.target))? {
+            // The staging path now holds the old folder; Drop removes it.
+        } else {
+            // Without an atomic swap, the old folder is moved aside first, so a crash between the two
+            // renames leaves it whole under the aside name rather than deleted.
+            let aside = self.staging.with_extension("old");
+            std::fs::rename(&self.target, &aside).map_err(io(&self.target))?;
+            std::fs::rename(&self.staging, &self.target).map_err(io(&self.target))?;
+            let _ = std::fs::remove_dir_all(&aside);
+            self.committed = true;
+            return Ok(self.target.clone());
         }
-        std::fs::rename(&self.staging, &self.target).map_err(io(&self.target))?;
+        let _ = std::fs::remove_dir_all(&self.staging);
         self.committed = true;
         Ok(self.target.clone())
+    }
+}
+
+/// Clears what killed runs left in `work`: their staging folders, and, where a run without an atomic swap died
+/// between its two renames, puts the old output folder back at `target`. Only the holder of `work`'s lock may
+/// call it.
+pub fn remove_leftovers(work: &Path, target: &Path) {
+    let Ok(entries) = std::fs::read_dir(work) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !name.starts_with("staging-") {
+            continue;
+        }
+        if name.ends_with(".old")
+            && !target.exists()
+            && std::fs::rename(entry.path(), target).is_ok()
+        {
+            continue;
+        }
+        let _ = std::fs::remove_dir_all(entry.path());
     }
 }
 
@@ -143,5 +232,41 @@ mod tests {
             Staged::new(&foreign),
             Err(OutputError::Foreign(_))
         ));
+    }
+
+    #[test]
+    fn a_commit_swaps_the_whole_folder_and_leaves_no_staging() {
+        let root = tempfile::tempdir().expect("tempdir");
+        let work = root.path().join(".out.armbench");
+        std::fs::create_dir(&work).expect("mkdir");
+        let target = root.path().join("out");
+        for (round, files) in [(1, &["a.txt", "b.txt"][..]), (2, &["c.txt"][..])] {
+            let staged = Staged::within(&target, &work).expect("stage");
+            for f in files {
+                std::fs::write(staged.dir().join(f), format!("{round}")).expect("write");
+            }
+            staged.commit().expect("commit");
+        }
+        let mut names: Vec<String> = std::fs::read_dir(&target)
+            .expect("list")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, [MARKER, "c.txt"]);
+        assert_eq!(
+            std::fs::read_to_string(target.join("c.txt")).expect("read"),
+            "2"
+        );
+        assert_eq!(std::fs::read_dir(&work).expect("list").count(), 0);
+    }
+
+    #[test]
+    fn an_atomic_write_replaces_whole_and_leaves_no_temporary() {
+        let root = tempfile::tempdir().expect("tempdir");
+        let path = root.path().join("manifest.json");
+        write_atomic(&path, b"old").expect("write");
+        write_atomic(&path, b"new").expect("write");
+        assert_eq!(std::fs::read(&path).expect("read"), b"new");
+        assert_eq!(std::fs::read_dir(root.path()).expect("list").count(), 1);
     }
 }

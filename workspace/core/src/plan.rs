@@ -31,6 +31,8 @@ pub struct Exercise {
     pub lower_s: f64,
     /// The plugin's configuration, `movement` included.
     pub config: Value,
+    /// The study's validity rules with this exercise's own over them.
+    pub validity: Validity,
 }
 
 #[derive(Clone, Debug)]
@@ -44,7 +46,7 @@ pub struct Device {
     pub loads_kg: Vec<f64>,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Validity {
     pub min_range_fraction: f64,
     pub lift_s: [f64; 2],
@@ -307,6 +309,23 @@ fn merge(into: &mut Value, extra: &Value) {
 
 /// Checks a parsed protocol and builds the plan. All problems are reported together.
 pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, ProtocolError> {
+    resolve_with(file, text, raw, Inputs::MustExist)
+}
+
+/// Whether a capture file the protocol names must exist: for a run it must; a plan of a study still being
+/// captured lists the missing ones instead.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Inputs {
+    MustExist,
+    MayBeMissing,
+}
+
+pub fn resolve_with(
+    file: &Path,
+    text: &str,
+    raw: RawProtocol,
+    inputs: Inputs,
+) -> Result<Study, ProtocolError> {
     let mut c = Checker {
         text,
         problems: Vec::new(),
@@ -405,6 +424,18 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
             }
             let mut config = c.object(&format!("exercises[{i}].config"), &e.config);
             merge(&mut config, &serde_json::json!({ "movement": e.movement }));
+            let own = e.validity.clone().unwrap_or_default();
+            for (field, window) in [("lift_s", own.lift_s), ("lower_s", own.lower_s)] {
+                if let Some(w) = window {
+                    c.window(&format!("exercises[{i}].validity.{field}"), w);
+                }
+            }
+            let validity = Validity {
+                min_range_fraction: own.min_range_fraction.unwrap_or(raw.validity.min_range_fraction).get(),
+                lift_s: own.lift_s.unwrap_or(raw.validity.lift_s),
+                lower_s: own.lower_s.unwrap_or(raw.validity.lower_s),
+                max_gap_s: own.max_gap_s.unwrap_or(raw.validity.max_gap_s).get(),
+            };
             Exercise {
                 id: e.id.clone(),
                 name: e.name.clone(),
@@ -414,6 +445,7 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                 lift_s: e.lift_s.get(),
                 lower_s: e.lower_s.get(),
                 config,
+                validity,
             }
         })
         .collect();
@@ -699,7 +731,7 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                         );
                         continue;
                     }
-                    if !row.file.is_file() {
+                    if inputs == Inputs::MustExist && !row.file.is_file() {
                         c.fail(
                             "source.trials_table",
                             format!(
@@ -795,7 +827,7 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
                 }
             }
         }
-        if !missing.is_empty() {
+        if inputs == Inputs::MustExist && !missing.is_empty() {
             let shown: Vec<&str> = missing.iter().take(5).map(String::as_str).collect();
             c.fail(
                 "source.files",
@@ -903,6 +935,10 @@ pub fn resolve(file: &Path, text: &str, raw: RawProtocol) -> Result<Study, Proto
 
 /// Loads, parses and resolves a protocol file.
 pub fn load_study(file: &Path) -> Result<Study, ProtocolError> {
+    load_study_with(file, Inputs::MustExist)
+}
+
+pub fn load_study_with(file: &Path, inputs: Inputs) -> Result<Study, ProtocolError> {
     let (raw, text) = crate::protocol::load(file)?;
-    resolve(file, &text, raw)
+    resolve_with(file, &text, raw, inputs)
 }

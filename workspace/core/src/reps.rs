@@ -9,7 +9,7 @@ pub const ONSET_FRACTION: f64 = 0.02;
 pub const DETECTION_FRACTION: f64 = 0.25;
 
 /// One detected repetition, in frame indices of the trial.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RepWindow {
     pub onset: usize,
     pub peak: usize,
@@ -86,7 +86,7 @@ pub fn segment(theta: &[f64], target: [f64; 2]) -> Vec<RepWindow> {
 }
 
 /// A rep judged against the validity rules.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Judged {
     pub window: RepWindow,
     pub range_deg: f64,

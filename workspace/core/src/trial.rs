@@ -30,10 +30,13 @@ pub enum TrialError {
     },
     #[error("trial {trial}: {message}")]
     Data { trial: String, message: String },
+    /// A failure recorded by an earlier run (a shard), as it was reported then.
+    #[error("{message}")]
+    Recorded { trial: String, message: String },
 }
 
 /// One sample of a repetition window, columnar.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct RepSamples {
     pub rep: Vec<u32>,
     pub sample: Vec<u32>,
@@ -49,7 +52,7 @@ pub struct RepSamples {
 }
 
 /// A repetition resampled to the protocol's normalisation points.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct RepCurve {
     pub rep: u32,
     pub used: bool,
@@ -63,7 +66,7 @@ pub struct RepCurve {
 }
 
 /// Per-rep numbers for the `reps` table.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct RepRecord {
     pub number: u32,
     pub judged: Judged,
@@ -80,7 +83,7 @@ pub struct RepRecord {
 
 /// A whole trial's coordinates and torques, frame by frame, for export (kept only when asked: a study of many
 /// trials should not hold every sample).
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct TrialSeries {
     pub time_s: Vec<f64>,
     /// θ_u, θ̇_u, θ̈_u, θ_f, θ̇_f, θ̈_f.
@@ -95,7 +98,7 @@ pub struct RunOptions {
     pub keep_series: bool,
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct TrialOutcome {
     pub trial: usize,
     pub frames: usize,
@@ -118,7 +121,8 @@ impl TrialError {
         match self {
             TrialError::Plugin { trial, .. }
             | TrialError::Output { trial, .. }
-            | TrialError::Data { trial, .. } => trial,
+            | TrialError::Data { trial, .. }
+            | TrialError::Recorded { trial, .. } => trial,
         }
     }
 }
@@ -261,7 +265,7 @@ pub fn run(
     }
 
     // Gap filling and filtering of every marker coordinate.
-    let max_run = (study.validity.max_gap_s * rate).floor() as usize;
+    let max_run = (exercise.validity.max_gap_s * rate).floor() as usize;
     let mut markers = Table::new().with_meta(serde_json::json!({ "rate_hz": rate, "units": "m" }));
     let mut gap_report = GapReport::default();
     for name in &study.markers {
@@ -389,7 +393,13 @@ pub fn run(
             .filter(|&i| missing_frame[i] || kinematics.iter().any(|k| !k[i].is_finite()))
             .count()
     };
-    let mut judged = reps::judge(&windows, exercise.range_deg, rate, &study.validity, missing);
+    let mut judged = reps::judge(
+        &windows,
+        exercise.range_deg,
+        rate,
+        &exercise.validity,
+        missing,
+    );
     if judged.len() != study.performed as usize {
         warnings.push(format!(
             "{} reps found, {} performed per the protocol",
@@ -551,7 +561,7 @@ pub fn run(
     if gap_report.left_runs > 0 {
         warnings.push(format!(
             "{} marker gaps ({} samples) were longer than {} s and left unfilled",
-            gap_report.left_runs, gap_report.left_samples, study.validity.max_gap_s
+            gap_report.left_runs, gap_report.left_samples, exercise.validity.max_gap_s
         ));
     }
     let series = options.keep_series.then(|| TrialSeries {

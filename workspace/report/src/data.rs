@@ -61,6 +61,26 @@ pub struct Provenance {
     /// ISO date, YYYY-MM-DD (UTC).
     pub date: String,
     pub plugins: Vec<PluginEntry>,
+    /// The rest of the output folder's `manifest.json`, summarised.
+    pub manifest: Option<ManifestSummary>,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ManifestSummary {
+    /// The host's code identity, as the cache keys carry it.
+    pub host: String,
+    pub command: String,
+    /// UTC, RFC 3339.
+    pub created: String,
+    /// The capture files in one sentence: how many, how large, and one hash over their hashes.
+    pub inputs: String,
+    pub device_files: Vec<HashedFile>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct HashedFile {
+    pub path: String,
+    pub sha256: String,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -70,6 +90,8 @@ pub struct PluginEntry {
     pub version: String,
     pub abi: u32,
     pub file: String,
+    /// Empty when unknown.
+    pub sha256: String,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -119,6 +141,8 @@ pub struct ExerciseRow {
     pub range_deg: [f64; 2],
     pub lift_s: f64,
     pub lower_s: f64,
+    /// The validity rules this exercise sets for itself, in words, when it sets any.
+    pub own_validity: Option<String>,
 }
 
 #[derive(Clone, Debug, Serialize)]

@@ -104,6 +104,23 @@ pub struct RawExercise {
     #[serde(default)]
     #[schemars(with = "Option<serde_json::Map<String, serde_json::Value>>")]
     pub config: Option<serde_json::Value>,
+    /// Validity rules for this exercise only, each over the study's `validity`.
+    #[serde(default)]
+    pub validity: Option<RawValidityOverride>,
+}
+
+/// The study's validity rules, rule by rule, for one exercise.
+#[derive(Clone, Debug, Default, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RawValidityOverride {
+    #[serde(default)]
+    pub min_range_fraction: Option<Fraction>,
+    #[serde(default)]
+    pub lift_s: Option<[f64; 2]>,
+    #[serde(default)]
+    pub lower_s: Option<[f64; 2]>,
+    #[serde(default)]
+    pub max_gap_s: Option<NonNegative>,
 }
 
 #[derive(Clone, Debug, Deserialize, JsonSchema)]

@@ -1,7 +1,7 @@
 //! Fills short runs of missing samples with a cubic through two valid samples on either side.
 
 /// What filling did to one signal.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct GapReport {
     pub filled_runs: usize,
     pub filled_samples: usize,

@@ -1,0 +1,559 @@
+//! `armbench run` (whole, or one shard of it) and `armbench merge`: the trials through the cache, then the
+//! tables, the report and the manifest, published in one step.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+use armbench_core::cache::{self, Cache};
+use armbench_core::fingerprint::{self, sha256_bytes};
+use armbench_core::incremental::{self, Done, Keyed, Mode, Origin, Prints};
+use armbench_core::lock::Lock;
+use armbench_core::manifest::{self, InputEntry, Manifest, TrialCounts};
+use armbench_core::output::{self, Staged};
+use armbench_core::plan::Study;
+use armbench_core::study::StudyPlugins;
+use armbench_core::tables;
+use armbench_core::trial::{RunOptions, TrialError, TrialOutcome};
+
+use crate::commands::{FAILED, load, prepare, registry};
+use crate::{diagnostics, progress, report_data};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Export {
+    Opensim,
+}
+
+/// `I/N`: the I-th (from 1) of N slices of the trials.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let expected = || format!("expected I/N with 1 <= I <= N, e.g. 2/8, found `{s}`");
+        let (i, n) = s.split_once('/').ok_or_else(expected)?;
+        let index: usize = i.trim().parse().map_err(|_| expected())?;
+        let count: usize = n.trim().parse().map_err(|_| expected())?;
+        if index == 0 || index > count {
+            return Err(expected());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Job {
+    Run,
+    Shard(Shard),
+    Merge,
+}
+
+pub struct RunArgs<'a> {
+    pub protocol: &'a Path,
+    pub out: Option<PathBuf>,
+    pub plugin_dirs: &'a [PathBuf],
+    pub jobs: Option<usize>,
+    pub export: &'a [Export],
+    pub stop_on_error: bool,
+    pub force: bool,
+    pub quiet: bool,
+    pub job: Job,
+}
+
+pub fn default_out(study: &Study) -> PathBuf {
+    study
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| Path::new("reports").join("out").join(&study.id))
+}
+
+fn failed(what: &str, e: &dyn std::fmt::Display) -> ExitCode {
+    diagnostics::plain(format!("{what}: {e}"));
+    ExitCode::from(FAILED)
+}
+
+fn say(quiet: bool, line: std::fmt::Arguments) {
+    if !quiet {
+        outln!("{line}");
+    }
+}
+
+/// How this process was started, for the lock's signature and the manifest.
+fn command_line() -> Vec<String> {
+    std::env::args().collect()
+}
+
+fn shown_command(args: &[String]) -> String {
+    args.iter()
+        .map(|a| {
+            if a.is_empty() || a.contains(char::is_whitespace) {
+                format!("'{a}'")
+            } else {
+                a.clone()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn hostname() -> String {
+    std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .or_else(|_| std::fs::read_to_string("/etc/hostname"))
+        .map(|h| h.trim().to_string())
+        .ok()
+        .filter(|h| !h.is_empty())
+        .unwrap_or_else(|| "this machine".into())
+}
+
+fn take_lock(state: &Path, job: Job) -> Result<Lock, ExitCode> {
+    let taken = match job {
+        Job::Shard(_) => Lock::shared(state),
+        Job::Run | Job::Merge => Lock::exclusive(
+            state,
+            &format!(
+                "pid {} on {}, `{}`, since {}",
+                std::process::id(),
+                hostname(),
+                shown_command(&command_line()),
+                crate::date::now()
+            ),
+        ),
+    }
+    .map_err(|e| {
+        diagnostics::plain(e);
+        ExitCode::from(FAILED)
+    })?;
+    if let Some(stale) = taken.stale
+        && !matches!(job, Job::Shard(_))
+    {
+        eprintln!("note: cleared a stale lock left by a run that is no longer running ({stale})");
+    }
+    Ok(taken.lock)
+}
+
+pub fn execute(args: RunArgs) -> Result<(), ExitCode> {
+    let started = Instant::now();
+    let (study, text) = load(args.protocol)?;
+    let registry = registry(&study, args.plugin_dirs);
+    let plugins = prepare(&study, &text, &registry)?;
+    let out = args.out.clone().unwrap_or_else(|| default_out(&study));
+    let state = cache::state_dir(&out);
+    let _lock = take_lock(&state, args.job)?;
+    if !matches!(args.job, Job::Shard(_)) {
+        output::remove_leftovers(&state, &out);
+    }
+    let cache = Cache::open(&state).map_err(|e| failed("opening the cache", &e))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .map_err(|e| failed("cannot start the worker threads", &e))?;
+    let run = Context {
+        args: &args,
+        study: &study,
+        plugins: &plugins,
+        out: &out,
+        state: &state,
+        cache: &cache,
+        started,
+    };
+    pool.install(|| run.go())
+}
+
+struct Context<'a> {
+    args: &'a RunArgs<'a>,
+    study: &'a Study,
+    plugins: &'a StudyPlugins<'a>,
+    out: &'a Path,
+    state: &'a Path,
+    cache: &'a Cache,
+    started: Instant,
+}
+
+#[derive(Default)]
+struct Tally {
+    recomputed: usize,
+    from_cache: usize,
+    failed: usize,
+    absent: Vec<String>,
+}
+
+impl Context<'_> {
+    fn go(&self) -> Result<(), ExitCode> {
+        let (study, args) = (self.study, self.args);
+        let prints = Prints::of(self.plugins).map_err(|e| failed("hashing the plugins", &e))?;
+        let keys = incremental::keys(study, &prints);
+        let outputs_key = outputs_key(study, &prints, &keys, args.export);
+        if args.job == Job::Run && !args.force && up_to_date(self.out, &outputs_key) {
+            say(
+                args.quiet,
+                format_args!(
+                    "up to date: nothing changed since {} was written; 0 of {} trials recomputed (--force redoes everything)",
+                    self.out.join("report.pdf").display(),
+                    study.trials.len()
+                ),
+            );
+            return Ok(());
+        }
+        let indices: Vec<usize> = match args.job {
+            Job::Shard(s) => incremental::shard(study.trials.len(), s.index, s.count),
+            Job::Run | Job::Merge => (0..study.trials.len()).collect(),
+        };
+        let options = RunOptions {
+            keep_series: args.export.contains(&Export::Opensim),
+        };
+        let mode = Mode {
+            force: args.force,
+            compute: args.job != Job::Merge,
+            options,
+        };
+        let bar = progress::bar(indices.len(), args.quiet);
+        let done = incremental::run(
+            study,
+            self.plugins,
+            self.cache,
+            &keys,
+            &indices,
+            mode,
+            &|| bar.inc(),
+        );
+        bar.finish();
+        let tally = tally(study, &done);
+        let computed = self.started.elapsed();
+        if let Some((n, first)) = cache_errors(&done) {
+            eprintln!(
+                "warning: {n} results could not be kept in the cache, so they will be computed again: {first}"
+            );
+        }
+        match args.job {
+            Job::Shard(s) => return self.finish_shard(s, &tally, &done),
+            Job::Merge if !tally.absent.is_empty() => return Err(self.absent(&tally)),
+            _ => {}
+        }
+        let published = self.publish(&prints, &keys, done, &tally, outputs_key)?;
+        if args.job == Job::Run || args.job == Job::Merge {
+            let keep: std::collections::HashSet<&str> = keys
+                .iter()
+                .filter_map(|k| k.as_ref().ok().map(|k| k.key.key.as_str()))
+                .collect();
+            self.cache.prune(&keep);
+        }
+        if let Some(report) = published {
+            say(
+                args.quiet,
+                format_args!(
+                    "{} of {} trials recomputed, {} from the cache, in {:.2} s; report in {:.2} s: {}",
+                    tally.recomputed,
+                    study.trials.len(),
+                    tally.from_cache,
+                    computed.as_secs_f64(),
+                    (self.started.elapsed() - computed).as_secs_f64(),
+                    report.display()
+                ),
+            );
+        }
+        Ok(())
+    }
+
+    fn finish_shard(&self, s: Shard, tally: &Tally, done: &[Done]) -> Result<(), ExitCode> {
+        for d in done {
+            if let Err(e) = &d.result {
+                diagnostics::plain(e);
+            }
+        }
+        say(
+            self.args.quiet,
+            format_args!(
+                "shard {}/{}: {} trials, {} computed, {} from the cache, {} failed; kept in {}. When every shard \
+                 has finished: armbench merge {}{}",
+                s.index,
+                s.count,
+                done.len(),
+                tally.recomputed,
+                tally.from_cache,
+                tally.failed,
+                self.state.display(),
+                self.args.protocol.display(),
+                self.args
+                    .out
+                    .as_ref()
+                    .map(|o| format!(" --out {}", o.display()))
+                    .unwrap_or_default()
+            ),
+        );
+        if tally.failed > 0 {
+            return Err(ExitCode::from(FAILED));
+        }
+        Ok(())
+    }
+
+    fn absent(&self, tally: &Tally) -> ExitCode {
+        let shown: Vec<&str> = tally.absent.iter().take(10).map(String::as_str).collect();
+        diagnostics::plain(format!(
+            "{} of {} trials have no result in {} yet: {}{}. Run their shards (`armbench run {} --shard I/N`), \
+             or `armbench run` to compute them here; nothing was written",
+            tally.absent.len(),
+            self.study.trials.len(),
+            self.state.display(),
+            shown.join(", "),
+            if tally.absent.len() > shown.len() {
+                ", …"
+            } else {
+                ""
+            },
+            self.args.protocol.display()
+        ));
+        ExitCode::from(FAILED)
+    }
+
+    /// Tables, report and manifest into a staged folder, swapped in whole. `None` when there was nothing to
+    /// write; an error once everything that could be written was.
+    fn publish(
+        &self,
+        prints: &Prints,
+        keys: &[Result<Keyed, TrialError>],
+        done: Vec<Done>,
+        tally: &Tally,
+        outputs_key: String,
+    ) -> Result<Option<PathBuf>, ExitCode> {
+        let (study, args) = (self.study, self.args);
+        let mut outcomes: Vec<TrialOutcome> = Vec::new();
+        let mut trial_errors = Vec::new();
+        for d in done {
+            match d.result {
+                Ok(o) => outcomes.push(o),
+                Err(e) => trial_errors.push(e),
+            }
+        }
+        // A study with some failed trials still reports the rest, unless the user asked to stop; with none left
+        // there is nothing to report.
+        if !trial_errors.is_empty() && (args.stop_on_error || outcomes.is_empty()) {
+            for e in &trial_errors {
+                diagnostics::plain(e);
+            }
+            diagnostics::plain(format!(
+                "{} of {} trials failed; nothing was written",
+                trial_errors.len(),
+                study.trials.len()
+            ));
+            return Err(ExitCode::from(FAILED));
+        }
+        let mut failures: Vec<armbench_report::FailureEntry> = trial_errors
+            .iter()
+            .map(|e| armbench_report::FailureEntry {
+                what: e.trial_id().to_string(),
+                error: e.to_string(),
+            })
+            .collect();
+        let mut tables =
+            tables::build(study, &outcomes).map_err(|e| failed("building the tables", &e))?;
+        let staged = Staged::within(self.out, self.state)
+            .map_err(|e| failed("preparing the output folder", &e))?;
+        let table_dir = staged.dir().join("tables");
+        std::fs::create_dir_all(&table_dir)
+            .map_err(|e| failed(&table_dir.display().to_string(), &e))?;
+        tables
+            .write(&table_dir)
+            .map_err(|e| failed("writing the tables", &e))?;
+        if args.export.contains(&Export::Opensim) {
+            crate::export::opensim(study, &outcomes, staged.dir())
+                .map_err(|e| failed("exporting for OpenSim", &e))?;
+        }
+        let design = match armbench_core::design::analyse(study, self.plugins) {
+            Ok(design) => design,
+            Err(e) if !failures.is_empty() && !args.stop_on_error => {
+                // The plugin that failed the trials usually fails here too; the report says so instead of vanishing.
+                failures.push(armbench_report::FailureEntry {
+                    what: "design analysis".into(),
+                    error: e.clone(),
+                });
+                armbench_core::design::Design::empty(&study.devices[study.reference_device].id)
+            }
+            Err(e) => return Err(failed("the design analysis", &e)),
+        };
+        let failed_count = failures.len();
+        let (mut data, figures) =
+            report_data::build(study, self.plugins, &outcomes, &tables, &design, failures)
+                .map_err(|e| failed("preparing the report", &e))?;
+        let mut manifest = self.manifest(prints, keys, tally, outputs_key)?;
+        crate::provenance::summarise(&mut data.provenance, &manifest);
+        armbench_report::render(staged.dir(), &data, &figures)
+            .map_err(|e| failed("rendering the report", &e))?;
+        manifest.outputs =
+            manifest::list_outputs(staged.dir()).map_err(|e| failed("listing the outputs", &e))?;
+        let manifest_path = staged.dir().join(manifest::FILE);
+        let text = serde_json::to_vec_pretty(&manifest)
+            .map_err(|e| failed("encoding the manifest", &e))?;
+        std::fs::write(&manifest_path, text)
+            .map_err(|e| failed(&manifest_path.display().to_string(), &e))?;
+        let written = staged
+            .commit()
+            .map_err(|e| failed("finishing the output folder", &e))?;
+        for o in &outcomes {
+            for w in &o.warnings {
+                eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
+            }
+        }
+        if failed_count > 0 {
+            for e in &trial_errors {
+                diagnostics::plain(e);
+            }
+            diagnostics::plain(format!(
+                "{} of {} trials failed; the report at {} covers the other {} and lists the failures",
+                trial_errors.len(),
+                study.trials.len(),
+                written.join("report.pdf").display(),
+                outcomes.len()
+            ));
+            return Err(ExitCode::from(FAILED));
+        }
+        Ok(Some(written.join("report.pdf")))
+    }
+
+    fn manifest(
+        &self,
+        prints: &Prints,
+        keys: &[Result<Keyed, TrialError>],
+        tally: &Tally,
+        outputs_key: String,
+    ) -> Result<Manifest, ExitCode> {
+        let study = self.study;
+        let protocol = manifest::file_entry(&study.file)
+            .map_err(|e| failed(&study.file.display().to_string(), &e))?;
+        let mut device_files = Vec::new();
+        for d in &study.devices {
+            if let Some((path, _)) = &d.file {
+                let entry = manifest::file_entry(path)
+                    .map_err(|e| failed(&path.display().to_string(), &e))?;
+                if !device_files.contains(&entry) {
+                    device_files.push(entry);
+                }
+            }
+        }
+        let inputs = study
+            .trials
+            .iter()
+            .zip(keys)
+            .filter_map(|(t, k)| {
+                let (sha256, size) = k.as_ref().ok()?.input.clone()?;
+                Some(InputEntry {
+                    trial: t.id.clone(),
+                    path: manifest::absolute(t.file.as_deref()?),
+                    sha256,
+                    size,
+                })
+            })
+            .collect();
+        let command = command_line();
+        Ok(Manifest {
+            format: manifest::FORMAT,
+            armbench: armbench_core::VERSION.into(),
+            host: fingerprint::host_id(),
+            created: crate::date::now(),
+            command,
+            working_dir: manifest::absolute(Path::new(".")),
+            protocol,
+            device_files,
+            resolved_protocol: manifest::resolved(study),
+            plugins: prints.distinct().into_iter().cloned().collect(),
+            inputs,
+            trials: TrialCounts {
+                total: study.trials.len(),
+                recomputed: tally.recomputed,
+                from_cache: tally.from_cache,
+                failed: tally.failed,
+            },
+            outputs_key,
+            outputs: Vec::new(),
+        })
+    }
+}
+
+fn tally(study: &Study, done: &[Done]) -> Tally {
+    let mut t = Tally::default();
+    for d in done {
+        match d.origin {
+            Origin::Computed => t.recomputed += 1,
+            Origin::Cached => t.from_cache += 1,
+            Origin::Absent => t.absent.push(study.trials[d.index].id.clone()),
+        }
+        if d.result.is_err() && d.origin != Origin::Absent {
+            t.failed += 1;
+        }
+    }
+    t
+}
+
+fn cache_errors(done: &[Done]) -> Option<(usize, &str)> {
+    let errors: Vec<&str> = done
+        .iter()
+        .filter_map(|d| d.cache_error.as_deref())
+        .collect();
+    errors.first().map(|first| (errors.len(), *first))
+}
+
+/// The build of this executable: the report's template and code are compiled in, so a rebuilt armbench
+/// renders again even where its trial results are reused.
+fn executable_id() -> String {
+    std::env::current_exe()
+        .and_then(std::fs::metadata)
+        .map(|m| {
+            let modified = m
+                .modified()
+                .ok()
+                .and_then(|t| t.duration_since(std::time::UNIX_EPOCH).ok())
+                .unwrap_or(Duration::ZERO);
+            format!("{} {}", m.len(), modified.as_nanos())
+        })
+        .unwrap_or_default()
+}
+
+/// Everything the outputs depend on: the whole protocol (report section included), the device files, the
+/// plugins, every trial's key, the exports asked for, and this build.
+fn outputs_key(
+    study: &Study,
+    prints: &Prints,
+    keys: &[Result<Keyed, TrialError>],
+    export: &[Export],
+) -> String {
+    let mut text = format!(
+        "{}\n{}\n{}\n{export:?}\n",
+        fingerprint::host_id(),
+        executable_id(),
+        study.protocol_sha256
+    );
+    for d in &study.devices {
+        if let Some((_, sha)) = &d.file {
+            text.push_str(sha);
+            text.push('\n');
+        }
+    }
+    for p in prints.distinct() {
+        text.push_str(&p.sha256);
+        text.push('\n');
+    }
+    for k in keys {
+        match k {
+            Ok(k) => text.push_str(&k.key.key),
+            Err(e) => text.push_str(&e.to_string()),
+        }
+        text.push('\n');
+    }
+    sha256_bytes(text.as_bytes())
+}
+
+/// True when the output folder was written from exactly these inputs, without failures, and still holds
+/// every file it was written with.
+fn up_to_date(out: &Path, outputs_key: &str) -> bool {
+    let Ok(m) = manifest::read(out) else {
+        return false;
+    };
+    m.outputs_key == outputs_key
+        && m.trials.failed == 0
+        && m.outputs
+            .iter()
+            .all(|o| std::fs::metadata(out.join(&o.path)).is_ok_and(|meta| meta.len() == o.size))
+}

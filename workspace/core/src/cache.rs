@@ -1,0 +1,257 @@
+//! Per-trial results kept between runs in the study's state folder, beside its output folder.
+//!
+//! `results/KEY.bin` holds a trial's outcome under its key ([`crate::fingerprint::TrialKey`]), so a result is
+//! found again whenever the same inputs come back, even after a change was undone. `trials/NAME.json` records,
+//! per trial, the key it was last computed with and whether it failed, which is how `plan` tells a stale trial
+//! from a processed one and says what changed. Every file is written whole and renamed into place, so a run
+//! killed at any moment leaves each entry either complete or absent, and a shard on another node can write its
+//! trials beside the others without coordination.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::fingerprint::{TrialKey, sha256_bytes};
+use crate::output::write_atomic;
+use crate::trial::TrialOutcome;
+
+/// The first bytes of a result file; a file that does not start so, or is shorter than it says, is not used.
+const MAGIC: &[u8; 16] = b"armbench-trial\0\x01";
+
+/// The state folder of an output folder: `.NAME.armbench` beside it.
+pub fn state_dir(out: &Path) -> PathBuf {
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    parent.join(format!(".{name}.armbench"))
+}
+
+/// What the last computation of one trial gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialRecord {
+    pub trial: String,
+    pub key: TrialKey,
+    /// The error, when the trial failed; its result is then not stored, and the next run tries it again.
+    pub error: Option<String>,
+}
+
+pub struct Cache {
+    results: PathBuf,
+    trials: PathBuf,
+}
+
+#[derive(Debug, thiserror::Error)]
+#[error("{path}: {message}")]
+pub struct CacheError {
+    pub path: PathBuf,
+    pub message: String,
+}
+
+fn failed(path: &Path) -> impl Fn(std::io::Error) -> CacheError + '_ {
+    move |e| CacheError {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+impl Cache {
+    /// Opens (creating) the cache in a state folder.
+    pub fn open(state: &Path) -> Result<Cache, CacheError> {
+        let cache = Cache {
+            results: state.join("results"),
+            trials: state.join("trials"),
+        };
+        for dir in [&cache.results, &cache.trials] {
+            std::fs::create_dir_all(dir).map_err(failed(dir))?;
+        }
+        Ok(cache)
+    }
+
+    /// Opens the cache only if it exists, for commands that must not create anything.
+    pub fn existing(state: &Path) -> Option<Cache> {
+        let cache = Cache {
+            results: state.join("results"),
+            trials: state.join("trials"),
+        };
+        (cache.results.is_dir() && cache.trials.is_dir()).then_some(cache)
+    }
+
+    fn result_path(&self, key: &TrialKey) -> PathBuf {
+        self.results.join(format!("{}.bin", key.key))
+    }
+
+    /// Trial ids hold `/`; the record's name is a hash of the id, and the id is inside.
+    fn record_path(&self, trial: &str) -> PathBuf {
+        self.trials
+            .join(format!("{}.json", &sha256_bytes(trial.as_bytes())[..32]))
+    }
+
+    /// The outcome stored under `key`, for `study.trials[index]`. A missing, truncated or unreadable entry is a
+    /// miss, never an error: the trial is then computed again.
+    pub fn load(&self, key: &TrialKey, index: usize) -> Option<TrialOutcome> {
+        let bytes = std::fs::read(self.result_path(key)).ok()?;
+        let rest = bytes.strip_prefix(MAGIC.as_slice())?;
+        let (len, payload) = rest.split_first_chunk::<8>()?;
+        if u64::from_le_bytes(*len) != payload.len() as u64 {
+            return None;
+        }
+        let mut outcome: TrialOutcome = postcard::from_bytes(payload).ok()?;
+        // The plan's order may have changed since; the key does not depend on it.
+        outcome.trial = index;
+        Some(outcome)
+    }
+
+    pub fn has(&self, key: &TrialKey) -> bool {
+        self.result_path(key).is_file()
+    }
+
+    pub fn store(&self, key: &TrialKey, outcome: &TrialOutcome) -> Result<(), CacheError> {
+        let path = self.result_path(key);
+        let payload = postcard::to_stdvec(outcome).map_err(|e| CacheError {
+            path: path.clone(),
+            message: format!("cannot encode the trial's result: {e}"),
+        })?;
+        let mut bytes = Vec::with_capacity(MAGIC.len() + 8 + payload.len());
+        bytes.extend_from_slice(MAGIC);
+        bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+        bytes.extend_from_slice(&payload);
+        write_atomic(&path, &bytes).map_err(failed(&path))
+    }
+
+    pub fn record(&self, record: &TrialRecord) -> Result<(), CacheError> {
+        let path = self.record_path(&record.trial);
+        let text = serde_json::to_vec_pretty(record).map_err(|e| CacheError {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
+        write_atomic(&path, &text).map_err(failed(&path))
+    }
+
+    /// The last record of a trial, if it was ever computed here.
+    pub fn last(&self, trial: &str) -> Option<TrialRecord> {
+        let bytes = std::fs::read(self.record_path(trial)).ok()?;
+        serde_json::from_slice::<TrialRecord>(&bytes)
+            .ok()
+            .filter(|r| r.trial == trial)
+    }
+
+    /// Removes every stored result whose key is not in `keep`; returns how many went.
+    pub fn prune(&self, keep: &HashSet<&str>) -> usize {
+        let Ok(entries) = std::fs::read_dir(&self.results) else {
+            return 0;
+        };
+        let mut removed = 0;
+        for entry in entries.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let Some(key) = name.strip_suffix(".bin") else {
+                continue;
+            };
+            if !keep.contains(key) && std::fs::remove_file(entry.path()).is_ok() {
+                removed += 1;
+            }
+        }
+        removed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::signal::gaps::GapReport;
+    use crate::trial::RepSamples;
+
+    fn outcome() -> TrialOutcome {
+        TrialOutcome {
+            trial: 7,
+            frames: 120,
+            cutoff_hz: 6.0,
+            gaps: GapReport {
+                filled_runs: 2,
+                filled_samples: 9,
+                left_runs: 0,
+                left_samples: 0,
+            },
+            driven_joint: "shoulder".into(),
+            reps: Vec::new(),
+            samples: RepSamples {
+                time_s: vec![0.0, 0.01, f64::NAN],
+                ..RepSamples::default()
+            },
+            curves: Vec::new(),
+            recovery_error: Some(0.012),
+            warnings: vec!["only 2 valid reps of the 3 to analyse".into()],
+            series: None,
+        }
+    }
+
+    #[test]
+    fn a_stored_outcome_comes_back_under_its_key_only() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("open");
+        let key = TrialKey::new("a".into(), "b".into(), "c".into(), "d".into());
+        let other = TrialKey::new("a".into(), "b2".into(), "c".into(), "d".into());
+        cache.store(&key, &outcome()).expect("store");
+        let back = cache.load(&key, 3).expect("hit");
+        assert_eq!(back.trial, 3);
+        assert_eq!(back.frames, 120);
+        assert_eq!(back.gaps.filled_samples, 9);
+        assert_eq!(back.samples.time_s[1], 0.01);
+        assert!(back.samples.time_s[2].is_nan());
+        assert_eq!(back.warnings, outcome().warnings);
+        assert!(cache.load(&other, 3).is_none());
+        assert!(cache.has(&key) && !cache.has(&other));
+    }
+
+    #[test]
+    fn a_damaged_entry_is_a_miss() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("open");
+        let key = TrialKey::new("a".into(), "b".into(), "c".into(), "d".into());
+        cache.store(&key, &outcome()).expect("store");
+        let path = cache.result_path(&key);
+        let bytes = std::fs::read(&path).expect("read");
+        std::fs::write(&path, &bytes[..bytes.len() - 5]).expect("truncate");
+        assert!(cache.load(&key, 0).is_none());
+        std::fs::write(&path, b"not a result").expect("overwrite");
+        assert!(cache.load(&key, 0).is_none());
+    }
+
+    #[test]
+    fn records_are_per_trial_and_pruning_keeps_what_is_asked() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("open");
+        let k1 = TrialKey::new("1".into(), "p".into(), "g".into(), "h".into());
+        let k2 = TrialKey::new("2".into(), "p".into(), "g".into(), "h".into());
+        for k in [&k1, &k2] {
+            cache.store(k, &outcome()).expect("store");
+        }
+        let record = TrialRecord {
+            trial: "male/curl/dumbbell/1kg".into(),
+            key: k1.clone(),
+            error: None,
+        };
+        cache.record(&record).expect("record");
+        assert_eq!(cache.last("male/curl/dumbbell/1kg"), Some(record));
+        assert_eq!(cache.last("male/curl/dumbbell/3kg"), None);
+        assert_eq!(cache.prune(&HashSet::from([k1.key.as_str()])), 1);
+        assert!(cache.has(&k1) && !cache.has(&k2));
+    }
+
+    #[test]
+    fn the_state_folder_sits_beside_the_output() {
+        assert_eq!(
+            state_dir(Path::new("reports/out/wu-chen-2014")),
+            PathBuf::from("reports/out/.wu-chen-2014.armbench")
+        );
+        assert_eq!(
+            state_dir(Path::new("out")),
+            PathBuf::from("./.out.armbench")
+        );
+    }
+}

@@ -1,0 +1,196 @@
+//! What each trial's result depends on, as hashes: the capture file's bytes, the resolved protocol parts the
+//! trial reads, the plugins that compute it, and the host code that processes it. A trial's cache key is the
+//! hash of the four, so a result is reused exactly when nothing it was computed from has changed.
+
+use std::io::Read;
+use std::path::Path;
+
+use armbench_plugin_api::host::LoadedPlugin;
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+use sha2::{Digest, Sha256};
+
+use crate::plan::Study;
+
+/// Changes whenever the cached layout does; the host's code identity is added to it at build time.
+pub const CACHE_FORMAT: u32 = 1;
+
+/// The host's identity: its version, the cache layout, and a hash of its processing code.
+pub fn host_id() -> String {
+    format!(
+        "armbench {} cache {CACHE_FORMAT} source {}",
+        crate::VERSION,
+        env!("ARMBENCH_SOURCE_ID")
+    )
+}
+
+fn hex(digest: impl AsRef<[u8]>) -> String {
+    digest.as_ref().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+pub fn sha256_bytes(bytes: &[u8]) -> String {
+    hex(Sha256::digest(bytes))
+}
+
+/// The SHA-256 and size of a file, read in blocks so a large capture is never held whole.
+pub fn sha256_file(path: &Path) -> std::io::Result<(String, u64)> {
+    let mut file = std::fs::File::open(path)?;
+    let mut hasher = Sha256::new();
+    let mut buffer = vec![0_u8; 1 << 16];
+    let mut size = 0_u64;
+    loop {
+        let n = file.read(&mut buffer)?;
+        if n == 0 {
+            break;
+        }
+        size += n as u64;
+        hasher.update(&buffer[..n]);
+    }
+    Ok((hex(hasher.finalize()), size))
+}
+
+/// A plugin as the cache and the manifest know it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PluginPrint {
+    pub kind: String,
+    pub name: String,
+    pub version: String,
+    pub abi: u32,
+    pub file: String,
+    pub sha256: String,
+}
+
+impl PluginPrint {
+    pub fn of(plugin: &LoadedPlugin) -> std::io::Result<PluginPrint> {
+        let (sha256, _) = sha256_file(&plugin.path)?;
+        Ok(PluginPrint {
+            kind: plugin.kind.to_string(),
+            name: plugin.name.clone(),
+            version: plugin.version.clone(),
+            abi: plugin.abi_version,
+            file: plugin.path.display().to_string(),
+            sha256,
+        })
+    }
+}
+
+/// One trial's key and the parts it is made of, so that a changed key can say what changed.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct TrialKey {
+    pub key: String,
+    /// The capture file's SHA-256, or `generated` for a source that reads no file.
+    pub input: String,
+    pub protocol: String,
+    pub plugins: String,
+    pub host: String,
+}
+
+impl TrialKey {
+    pub fn new(input: String, protocol: String, plugins: String, host: String) -> TrialKey {
+        let key = sha256_bytes(format!("{input}\n{protocol}\n{plugins}\n{host}").as_bytes());
+        TrialKey {
+            key,
+            input,
+            protocol,
+            plugins,
+            host,
+        }
+    }
+
+    /// What differs from an earlier key, in words: `input`, `protocol`, `plugins`, `armbench`.
+    pub fn changes_since(&self, earlier: &TrialKey) -> Vec<&'static str> {
+        [
+            ("input", self.input != earlier.input),
+            ("protocol", self.protocol != earlier.protocol),
+            ("plugins", self.plugins != earlier.plugins),
+            ("armbench", self.host != earlier.host),
+        ]
+        .into_iter()
+        .filter_map(|(what, changed)| changed.then_some(what))
+        .collect()
+    }
+}
+
+/// Every resolved value the trial's computation reads, and nothing the report alone reads: a change to the
+/// report section, to another subject or to another exercise leaves this unchanged.
+pub fn trial_protocol(study: &Study, index: usize) -> Value {
+    let t = &study.trials[index];
+    let subject = &study.trial_subject(t).params;
+    let e = study.trial_exercise(t);
+    let d = study.trial_device(t);
+    json!({
+        "id": t.id,
+        "session": t.session,
+        "load_kg": t.load_kg,
+        "seed": t.seed,
+        "source": { "plugin": study.source_plugin, "config": t.source_config },
+        "subject": subject,
+        "exercise": {
+            "id": e.id, "plugin": e.plugin, "movement": e.movement, "range_deg": e.range_deg,
+            "lift_s": e.lift_s, "lower_s": e.lower_s, "config": e.config, "validity": e.validity,
+        },
+        "device": { "id": d.id, "model": d.model, "config": d.config },
+        "repetitions": { "performed": study.performed, "analysed": study.analysed },
+        "processing": {
+            "filter_order": study.processing.filter_order,
+            "cutoff_hz": study.processing.cutoff,
+            "normalise_points": study.processing.normalise_points,
+            "gravity": study.processing.gravity,
+        },
+        "capture": { "rate_hz": study.rate_hz, "markers": study.markers, "marker_map": study.marker_map },
+    })
+}
+
+/// The key of `study.trials[index]`, given its input's hash and the prints of its source, exercise and model.
+pub fn trial_key(study: &Study, index: usize, input: &str, plugins: [&PluginPrint; 3]) -> TrialKey {
+    let protocol = sha256_bytes(trial_protocol(study, index).to_string().as_bytes());
+    let plugins = sha256_bytes(
+        plugins
+            .iter()
+            .map(|p| format!("{} {} {} {}", p.kind, p.name, p.version, p.sha256))
+            .collect::<Vec<_>>()
+            .join("\n")
+            .as_bytes(),
+    );
+    TrialKey::new(input.to_string(), protocol, plugins, host_id())
+}
+
+/// The input part of a trial's key: the file's hash, or `generated` when the source reads no file.
+pub fn trial_input(study: &Study, index: usize) -> std::io::Result<Option<(String, u64)>> {
+    match &study.trials[index].file {
+        None => Ok(None),
+        Some(path) => sha256_file(path).map(Some),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sha256_of_known_text() {
+        // FIPS 180-2, appendix B.1.
+        assert_eq!(
+            sha256_bytes(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("abc.txt");
+        std::fs::write(&path, b"abc").expect("write");
+        let (hash, size) = sha256_file(&path).expect("hash");
+        assert_eq!((hash.as_str(), size), (sha256_bytes(b"abc").as_str(), 3));
+    }
+
+    #[test]
+    fn a_key_names_what_changed() {
+        let a = TrialKey::new("i".into(), "p".into(), "g".into(), "h".into());
+        let b = TrialKey::new("i".into(), "p2".into(), "g".into(), "h2".into());
+        assert_ne!(a.key, b.key);
+        assert_eq!(b.changes_since(&a), ["protocol", "armbench"]);
+        assert!(a.changes_since(&a).is_empty());
+        assert_eq!(
+            a.key,
+            TrialKey::new("i".into(), "p".into(), "g".into(), "h".into()).key
+        );
+    }
+}

@@ -1,0 +1,250 @@
+//! Running a study against its cache: each trial is taken from the cache when its key is there, and computed
+//! (then stored) otherwise. The same function serves a whole run, one shard of it, and a merge that may only
+//! read.
+
+use rayon::prelude::*;
+
+use crate::cache::{Cache, TrialRecord};
+use crate::fingerprint::{self, PluginPrint, TrialKey};
+use crate::plan::Study;
+use crate::study::StudyPlugins;
+use crate::trial::{self, RunOptions, TrialError, TrialOutcome, TrialPlugins};
+
+/// The prints of the plugins a study uses, in the shape of [`StudyPlugins`].
+pub struct Prints {
+    pub source: PluginPrint,
+    pub exercises: Vec<PluginPrint>,
+    pub models: Vec<PluginPrint>,
+}
+
+impl Prints {
+    /// Hashes every plugin library once.
+    pub fn of(plugins: &StudyPlugins) -> Result<Prints, String> {
+        let print = |p: &armbench_plugin_api::host::LoadedPlugin| {
+            PluginPrint::of(p).map_err(|e| format!("{}: {e}", p.path.display()))
+        };
+        Ok(Prints {
+            source: print(plugins.source)?,
+            exercises: plugins
+                .exercises
+                .iter()
+                .map(|p| print(p))
+                .collect::<Result<_, _>>()?,
+            models: plugins
+                .models
+                .iter()
+                .map(|p| print(p))
+                .collect::<Result<_, _>>()?,
+        })
+    }
+
+    /// Each plugin once, in the order source, exercises, models.
+    pub fn distinct(&self) -> Vec<&PluginPrint> {
+        let mut out: Vec<&PluginPrint> = Vec::new();
+        for p in std::iter::once(&self.source)
+            .chain(&self.exercises)
+            .chain(&self.models)
+        {
+            if !out.iter().any(|q| q.file == p.file) {
+                out.push(p);
+            }
+        }
+        out
+    }
+}
+
+/// A trial's key, with its capture file's hash and size when it has one.
+#[derive(Clone, Debug)]
+pub struct Keyed {
+    pub key: TrialKey,
+    pub input: Option<(String, u64)>,
+}
+
+/// Every trial's key, in plan order. A capture file that cannot be read fails its trial only.
+pub fn keys(study: &Study, prints: &Prints) -> Vec<Result<Keyed, TrialError>> {
+    (0..study.trials.len())
+        .into_par_iter()
+        .map(|i| {
+            let t = &study.trials[i];
+            let input = fingerprint::trial_input(study, i).map_err(|e| TrialError::Data {
+                trial: t.id.clone(),
+                message: format!(
+                    "cannot read the capture file {}: {e}",
+                    t.file
+                        .as_ref()
+                        .map(|f| f.display().to_string())
+                        .unwrap_or_default()
+                ),
+            })?;
+            let input_part = input
+                .as_ref()
+                .map_or_else(|| "generated".to_string(), |(h, _)| h.clone());
+            let key = fingerprint::trial_key(
+                study,
+                i,
+                &input_part,
+                [
+                    &prints.source,
+                    &prints.exercises[t.exercise],
+                    &prints.models[t.device],
+                ],
+            );
+            Ok(Keyed { key, input })
+        })
+        .collect()
+}
+
+/// Where a trial's result came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origin {
+    Computed,
+    Cached,
+    /// A merge found no result and no recorded failure: the trial's shard has not run.
+    Absent,
+}
+
+pub struct Done {
+    pub index: usize,
+    pub origin: Origin,
+    pub result: Result<TrialOutcome, TrialError>,
+    /// A result that was computed but could not be stored; the run still uses it.
+    pub cache_error: Option<String>,
+}
+
+/// How a run uses the cache.
+#[derive(Clone, Copy, Debug)]
+pub struct Mode {
+    /// Recompute even what the cache has.
+    pub force: bool,
+    /// False for a merge, which only reads.
+    pub compute: bool,
+    pub options: RunOptions,
+}
+
+/// Runs the trials `indices` of `study`; the results come back in the order of `indices`.
+pub fn run(
+    study: &Study,
+    plugins: &StudyPlugins,
+    cache: &Cache,
+    keys: &[Result<Keyed, TrialError>],
+    indices: &[usize],
+    mode: Mode,
+    on_done: &(dyn Fn() + Sync),
+) -> Vec<Done> {
+    indices
+        .par_iter()
+        .map(|&index| {
+            let done = one(study, plugins, cache, keys, index, mode);
+            on_done();
+            done
+        })
+        .collect()
+}
+
+fn one(
+    study: &Study,
+    plugins: &StudyPlugins,
+    cache: &Cache,
+    keys: &[Result<Keyed, TrialError>],
+    index: usize,
+    mode: Mode,
+) -> Done {
+    let options = mode.options;
+    let t = &study.trials[index];
+    let key = match &keys[index] {
+        Ok(k) => &k.key,
+        Err(e) => {
+            return Done {
+                index,
+                origin: Origin::Computed,
+                result: Err(TrialError::Recorded {
+                    trial: t.id.clone(),
+                    message: e.to_string(),
+                }),
+                cache_error: None,
+            };
+        }
+    };
+    if !mode.force
+        && let Some(outcome) = cache.load(key, index)
+        && (!options.keep_series || outcome.series.is_some())
+    {
+        return Done {
+            index,
+            origin: Origin::Cached,
+            result: Ok(outcome),
+            cache_error: None,
+        };
+    }
+    if !mode.compute {
+        let recorded = cache
+            .last(&t.id)
+            .filter(|r| &r.key == key)
+            .and_then(|r| r.error);
+        return match recorded {
+            Some(message) => Done {
+                index,
+                origin: Origin::Cached,
+                result: Err(TrialError::Recorded {
+                    trial: t.id.clone(),
+                    message,
+                }),
+                cache_error: None,
+            },
+            None => Done {
+                index,
+                origin: Origin::Absent,
+                result: Err(TrialError::Data {
+                    trial: t.id.clone(),
+                    message: "no result in the cache: its shard has not run".into(),
+                }),
+                cache_error: None,
+            },
+        };
+    }
+    let p = TrialPlugins {
+        source: plugins.source,
+        exercise: plugins.exercises[t.exercise],
+        model: plugins.models[t.device],
+    };
+    let result = trial::run(study, index, &p, options);
+    let mut cache_error = None;
+    if let Ok(outcome) = &result
+        && let Err(e) = cache.store(key, outcome)
+    {
+        cache_error = Some(e.to_string());
+    }
+    let record = TrialRecord {
+        trial: t.id.clone(),
+        key: key.clone(),
+        error: result.as_ref().err().map(ToString::to_string),
+    };
+    if let Err(e) = cache.record(&record) {
+        cache_error.get_or_insert(e.to_string());
+    }
+    Done {
+        index,
+        origin: Origin::Computed,
+        result,
+        cache_error,
+    }
+}
+
+/// The trials of shard `i` of `n` (1-based): every n-th trial from the i-th, so each shard gets a share of
+/// every subject and condition, and the shards together cover every trial once.
+pub fn shard(trials: usize, i: usize, n: usize) -> Vec<usize> {
+    (0..trials).filter(|t| t % n == i - 1).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn shards_are_disjoint_and_cover_every_trial() {
+        let n = 3;
+        let mut all: Vec<usize> = (1..=n).flat_map(|i| super::shard(10, i, n)).collect();
+        all.sort_unstable();
+        assert_eq!(all, (0..10).collect::<Vec<_>>());
+        assert_eq!(super::shard(10, 2, 3), [1, 4, 7]);
+        assert_eq!(super::shard(2, 3, 3), Vec::<usize>::new());
+    }
+}
