@@ -1,0 +1,227 @@
+# 100 subjects x 100 exercises x 10 devices x 100 loads = 10^7 trials: refused before one is built.
+armbench: 1
+study:
+  id: ten-million-trials
+  title: "A protocol that expands to 10^7 trials"
+subjects:
+  - { id: s0, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s1, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s2, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s3, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s4, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s5, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s6, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s7, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s8, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s9, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s10, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s11, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s12, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s13, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s14, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s15, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s16, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s17, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s18, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s19, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s20, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s21, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s22, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s23, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s24, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s25, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s26, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s27, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s28, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s29, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s30, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s31, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s32, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s33, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s34, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s35, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s36, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s37, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s38, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s39, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s40, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s41, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s42, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s43, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s44, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s45, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s46, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s47, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s48, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s49, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s50, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s51, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s52, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s53, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s54, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s55, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s56, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s57, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s58, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s59, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s60, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s61, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s62, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s63, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s64, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s65, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s66, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s67, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s68, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s69, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s70, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s71, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s72, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s73, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s74, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s75, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s76, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s77, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s78, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s79, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s80, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s81, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s82, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s83, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s84, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s85, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s86, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s87, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s88, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s89, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s90, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s91, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s92, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s93, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s94, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s95, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s96, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s97, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s98, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+  - { id: s99, sex: male, body_mass_kg: 77, segments: { upper_arm: { length_m: 0.28 }, forearm: { length_m: 0.35 } } }
+exercises:
+  - { id: e0, name: Curl 0, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e1, name: Curl 1, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e2, name: Curl 2, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e3, name: Curl 3, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e4, name: Curl 4, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e5, name: Curl 5, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e6, name: Curl 6, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e7, name: Curl 7, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e8, name: Curl 8, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e9, name: Curl 9, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e10, name: Curl 10, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e11, name: Curl 11, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e12, name: Curl 12, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e13, name: Curl 13, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e14, name: Curl 14, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e15, name: Curl 15, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e16, name: Curl 16, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e17, name: Curl 17, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e18, name: Curl 18, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e19, name: Curl 19, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e20, name: Curl 20, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e21, name: Curl 21, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e22, name: Curl 22, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e23, name: Curl 23, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e24, name: Curl 24, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e25, name: Curl 25, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e26, name: Curl 26, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e27, name: Curl 27, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e28, name: Curl 28, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e29, name: Curl 29, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e30, name: Curl 30, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e31, name: Curl 31, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e32, name: Curl 32, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e33, name: Curl 33, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e34, name: Curl 34, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e35, name: Curl 35, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e36, name: Curl 36, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e37, name: Curl 37, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e38, name: Curl 38, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e39, name: Curl 39, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e40, name: Curl 40, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e41, name: Curl 41, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e42, name: Curl 42, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e43, name: Curl 43, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e44, name: Curl 44, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e45, name: Curl 45, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e46, name: Curl 46, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e47, name: Curl 47, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e48, name: Curl 48, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e49, name: Curl 49, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e50, name: Curl 50, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e51, name: Curl 51, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e52, name: Curl 52, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e53, name: Curl 53, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e54, name: Curl 54, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e55, name: Curl 55, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e56, name: Curl 56, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e57, name: Curl 57, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e58, name: Curl 58, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e59, name: Curl 59, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e60, name: Curl 60, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e61, name: Curl 61, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e62, name: Curl 62, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e63, name: Curl 63, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e64, name: Curl 64, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e65, name: Curl 65, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e66, name: Curl 66, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e67, name: Curl 67, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e68, name: Curl 68, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e69, name: Curl 69, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e70, name: Curl 70, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e71, name: Curl 71, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e72, name: Curl 72, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e73, name: Curl 73, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e74, name: Curl 74, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e75, name: Curl 75, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e76, name: Curl 76, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e77, name: Curl 77, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e78, name: Curl 78, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e79, name: Curl 79, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e80, name: Curl 80, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e81, name: Curl 81, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e82, name: Curl 82, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e83, name: Curl 83, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e84, name: Curl 84, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e85, name: Curl 85, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e86, name: Curl 86, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e87, name: Curl 87, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e88, name: Curl 88, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e89, name: Curl 89, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e90, name: Curl 90, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e91, name: Curl 91, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e92, name: Curl 92, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e93, name: Curl 93, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e94, name: Curl 94, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e95, name: Curl 95, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e96, name: Curl 96, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e97, name: Curl 97, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e98, name: Curl 98, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+  - { id: e99, name: Curl 99, plugin: upper-limb-exercises, movement: curl, range_deg: [0, 130], lift_s: 1.0, lower_s: 1.0 }
+devices:
+  - { id: d0, name: Dumbbell 0, model: free-weight }
+  - { id: d1, name: Dumbbell 1, model: free-weight }
+  - { id: d2, name: Dumbbell 2, model: free-weight }
+  - { id: d3, name: Dumbbell 3, model: free-weight }
+  - { id: d4, name: Dumbbell 4, model: free-weight }
+  - { id: d5, name: Dumbbell 5, model: free-weight }
+  - { id: d6, name: Dumbbell 6, model: free-weight }
+  - { id: d7, name: Dumbbell 7, model: free-weight }
+  - { id: d8, name: Dumbbell 8, model: free-weight }
+  - { id: d9, name: Dumbbell 9, model: free-weight }
+loads_kg: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.6, 1.7, 1.8, 1.9, 2.0, 2.1, 2.2, 2.3, 2.4, 2.5, 2.6, 2.7, 2.8, 2.9, 3.0, 3.1, 3.2, 3.3, 3.4, 3.5, 3.6, 3.7, 3.8, 3.9, 4.0, 4.1, 4.2, 4.3, 4.4, 4.5, 4.6, 4.7, 4.8, 4.9, 5.0, 5.1, 5.2, 5.3, 5.4, 5.5, 5.6, 5.7, 5.8, 5.9, 6.0, 6.1, 6.2, 6.3, 6.4, 6.5, 6.6, 6.7, 6.8, 6.9, 7.0, 7.1, 7.2, 7.3, 7.4, 7.5, 7.6, 7.7, 7.8, 7.9, 8.0, 8.1, 8.2, 8.3, 8.4, 8.5, 8.6, 8.7, 8.8, 8.9, 9.0, 9.1, 9.2, 9.3, 9.4, 9.5, 9.6, 9.7, 9.8, 9.9, 10.0]
+repetitions:
+  performed: 5
+  analysed: 3
+capture:
+  rate_hz: 100
+  markers: [C7, CLAV, RSHO, RLEL, RMEL, RMWR, RLWR, RFIN]
+source:
+  plugin: simulated-capture
