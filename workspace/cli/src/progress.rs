@@ -14,10 +14,16 @@ pub fn bar(total: usize, quiet: bool) -> Bar {
         return Bar(None);
     }
     let bar = indicatif::ProgressBar::new(total as u64);
-    if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{bar:32} {pos}/{len} trials · {per_sec} · {eta} left",
-    ) {
-        bar.set_style(style);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} trials · {rate} · {eta} left")
+    {
+        // Whole trials per second: the default's four decimals are noise.
+        bar.set_style(style.with_key(
+            "rate",
+            |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                let _ = write!(w, "{:.0} trials/s", state.per_sec());
+            },
+        ));
     }
     Bar(Some(bar))
 }
