@@ -21,15 +21,7 @@ const MAGIC: &[u8; 16] = b"armbench-trial\0\x01";
 
 /// The state folder of an output folder: `.NAME.armbench` beside it.
 pub fn state_dir(out: &Path) -> PathBuf {
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = out
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    parent.join(format!(".{name}.armbench"))
+    crate::output::hidden_sibling(out, "armbench")
 }
 
 /// What the last computation of one trial gave.

@@ -131,14 +131,24 @@ pub fn trial_protocol(study: &Study, index: usize) -> Value {
         },
         "device": { "id": d.id, "model": d.model, "config": d.config },
         "repetitions": { "performed": study.performed, "analysed": study.analysed },
-        "processing": {
-            "filter_order": study.processing.filter_order,
-            "cutoff_hz": study.processing.cutoff,
-            "normalise_points": study.processing.normalise_points,
-            "gravity": study.processing.gravity,
-        },
-        "capture": { "rate_hz": study.rate_hz, "markers": study.markers, "marker_map": study.marker_map },
+        "processing": processing(study),
+        "capture": capture(study),
     })
+}
+
+/// The processing settings, as the keys and the manifest record them.
+pub fn processing(study: &Study) -> Value {
+    json!({
+        "filter_order": study.processing.filter_order,
+        "cutoff_hz": study.processing.cutoff,
+        "normalise_points": study.processing.normalise_points,
+        "gravity": study.processing.gravity,
+    })
+}
+
+/// The capture settings, as the keys and the manifest record them.
+pub fn capture(study: &Study) -> Value {
+    json!({ "rate_hz": study.rate_hz, "markers": study.markers, "marker_map": study.marker_map })
 }
 
 /// The key of `study.trials[index]`, given its input's hash and the prints of its source, exercise and model.

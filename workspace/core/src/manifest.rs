@@ -87,13 +87,8 @@ pub fn resolved(study: &Study) -> Value {
         })).collect::<Vec<_>>(),
         "repetitions": { "performed": study.performed, "analysed": study.analysed },
         "validity": study.validity,
-        "processing": {
-            "filter_order": study.processing.filter_order,
-            "cutoff_hz": study.processing.cutoff,
-            "normalise_points": study.processing.normalise_points,
-            "gravity": study.processing.gravity,
-        },
-        "capture": { "rate_hz": study.rate_hz, "markers": study.markers, "marker_map": study.marker_map },
+        "processing": crate::fingerprint::processing(study),
+        "capture": crate::fingerprint::capture(study),
         "source": { "plugin": study.source_plugin },
         "report": {
             "title": study.report_title, "authors": study.authors,

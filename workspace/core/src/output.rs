@@ -80,6 +80,19 @@ fn exchange(_: &Path, _: &Path) -> std::io::Result<bool> {
     Ok(false)
 }
 
+/// `.NAME.SUFFIX` beside `path`: where armbench keeps what belongs to an output folder without being in it.
+pub fn hidden_sibling(path: &Path, suffix: &str) -> PathBuf {
+    let parent = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "out".into());
+    parent.join(format!(".{name}.{suffix}"))
+}
+
 pub struct Staged {
     target: PathBuf,
     staging: PathBuf,
@@ -89,16 +102,10 @@ pub struct Staged {
 impl Staged {
     /// Stages beside the target, as `.NAME.partial-PID`.
     pub fn new(target: &Path) -> Result<Self, OutputError> {
-        let parent = target
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let name = target
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "out".into());
-        let staging = parent.join(format!(".{name}.partial-{}", std::process::id()));
-        Self::at(target, staging)
+        Self::at(
+            target,
+            hidden_sibling(target, &format!("partial-{}", std::process::id())),
+        )
     }
 
     /// Stages in `work` (on the target's file system), as `staging-PID`. Whoever holds `work`'s lock may remove
