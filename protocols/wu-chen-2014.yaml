@@ -141,6 +141,34 @@ source:
       load_kg: 1
       config:
         failing_reps: [{ rep: 1, kind: too_fast }]
+    # A fast, jerky rep that still counts: the overload check flags it.
+    - subject: male
+      exercise: curl
+      device: dumbbell
+      load_kg: 3
+      config:
+        failing_reps: [{ rep: 2, kind: jerky }]
+
+statistics:
+  spm:
+    alpha: 0.05
+    # Two subjects are too few for the across-subject test; the report says so and tests each subject alone.
+    min_subjects: 6
+  # The segment parameters of Table 2 are de Leva-style estimates. Their spread is not published; these
+  # coefficients of variation are this protocol's assumption.
+  uncertainty:
+    draws: 200
+    seed: 2014
+    interval: 0.95
+    cv: { mass: 0.10, com_ratio: 0.05, gyration_ratio: 0.05 }
+
+# Illustrative limits, not the paper's: it reports no strength or safety thresholds. The male curl's 3 kg
+# dumbbell trial has a jerky rep (below) for the check to catch.
+overload:
+  limits:
+    peak_torque_nm: { shoulder: 35, elbow: 15 }
+    inertial_share: 0.35
+    peak_velocity_deg_s: 200
 
 report:
   authors: [armbench]

@@ -26,6 +26,8 @@
 #let msd(v, digits: 2) = if v.sd == none { num(v.mean, digits: digits) } else [#num(v.mean, digits: digits) ± #num(v.sd, digits: digits)]
 
 #set document(title: data.title, author: data.authors)
+// Long tables (a cohort's) run over pages rather than off the end of one.
+#show figure.where(kind: table): set block(breakable: true)
 #set page(
   paper: "a4",
   margin: (x: 2cm, top: 2.2cm, bottom: 2cm),
@@ -142,6 +144,117 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 ]
 
 *Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
+
+= Statistics of the curves
+*SPM{t}.* Each device's driven-joint torque curve is compared with the #lower(data.spm.reference)'s over the whole normalised repetition by statistical parametric mapping (Pataky 2012): a t value at every point, the field's smoothness (FWHM) estimated from the normalised residuals (Kiebel et al. 1999), and the critical threshold $t^*$ above which a t field this smooth rises with probability α = #data.spm.alpha anywhere, two-tailed (random field theory, Worsley et al. 1996). Runs of points beyond $plus.minus t^*$ are clusters; each cluster's p value is that of its extent under Cao's (1999) law for t fields, which is more conservative for large clusters than the Gaussian-shaped law spm1d uses. $t > 0$ where the device's torque is the larger. *Across subjects* the test is paired, on each subject's mean curve, and needs at least #data.spm.min_subjects subjects (`statistics.spm.min_subjects`). *Within a subject* the used reps with the device are compared with those with the #lower(data.spm.reference) by the two-sample test (reps of two devices are not pairs); such a result describes that subject's reps only.
+
+#for f in data.figures.filter(f => f.section == "spm") {
+  figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
+}
+
+#let clusters(e) = if e.note != none [not run: #e.note] else if e.clusters.len() == 0 [none] else [#e.clusters.map(c => [#c.direction #num(c.start_pct, digits: 0)–#num(c.end_pct, digits: 0) % ($p$ #if c.p < 0.001 [< 0.001] else [#sym.eq #num(c.p, digits: 3)])]).join("; ")]
+
+#if data.spm.across.any(e => e.note == none) [
+#figure(
+  table(
+    columns: 8,
+    align: (left, left, right, right, right, right, right, left),
+    table.header[Exercise][Device][Load (kg)][$n$][$nu$][FWHM (%)][$t^*$][Clusters],
+    ..data.spm.across.map(e => (e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
+  ),
+  caption: [Across subjects: paired SPM{t} on the subjects' mean curves, device − #lower(data.spm.reference).],
+)
+]
+
+#if data.spm.within.len() > 0 and data.spm.within_listed [
+#figure(
+  table(
+    columns: 9,
+    align: (left, left, left, right, right, right, right, right, left),
+    table.header[Subject][Exercise][Device][Load (kg)][Reps][$nu$][FWHM (%)][$t^*$][Clusters],
+    ..data.spm.within.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), [#e.n_device / #e.n_reference], if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
+  ),
+  caption: [Within each subject (single-subject analyses): two-sample SPM{t} of the used reps, device − #lower(data.spm.reference). Reps: with the device / with the #lower(data.spm.reference).],
+)
+]
+
+#if data.spm.within.len() > 0 and not data.spm.within_listed [
+#figure(
+  table(
+    columns: 5,
+    align: (left, left, right, right, right),
+    table.header[Exercise][Device][Load (kg)][Subjects tested][With a cluster],
+    ..data.spm.within_counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first))).flatten(),
+  ),
+  caption: [Within each subject: how many of the single-subject two-sample tests find a part of the rep where the device's torque differs. Every test is in `tables/spm.csv`, its clusters in `tables/spm_clusters.csv`.],
+)
+]
+
+#if not data.spm.within_asked [The within-subject tests were turned off (`statistics.spm.within_subject: false`).]
+
+#for f in data.spm.findings [- #f
+]
+
+#if data.uncertainty != none {
+  let u = data.uncertainty
+  [
+= Anthropometric uncertainty
+The segment masses, centre-of-mass ratios and radii of gyration are regression estimates, not measurements. Each of #u.draws Monte Carlo draws (seed #u.seed) scales every one of them by $1 + "CV" dot z$, $z$ standard normal truncated at ±3, with CVs of #num(u.cv_mass_pct, digits: 0) % (mass), #num(u.cv_com_pct, digits: 0) % (centre of mass) and #num(u.cv_gyration_pct, digits: 0) % (radius of gyration); the segment lengths are measured and stay. de Leva (1996) publishes means only, so the CVs are the protocol's. Only the model step repeats: each draw sends the used reps' filtered kinematics to the model plugin again. A subject's draws are the same in every trial, so each device is compared with the #lower(data.spm.reference) draw by draw, under the same uncertain arm. A difference _survives_ when the central #num(u.interval_pct, digits: 0) % of its draws excludes zero. #u.method
+
+#for f in data.figures.filter(f => f.section == "uncertainty") {
+  figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
+}
+
+#let iv(v) = [#num(v.at(0)) [#num(v.at(1)), #num(v.at(2))]]
+#if u.listed [
+#figure(
+  table(
+    columns: 9,
+    align: (left, left, left, right, right, center, right, center, right),
+    table.header[Subject][Exercise][Device][Load (kg)][Peak difference (N·m)][Survives][Peak inertial difference (N·m)][Survives][Curve beyond (%)],
+    ..u.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), iv(r.peak), if r.peak_survives [yes] else [*no*], iv(r.inertial), if r.inertial_survives [yes] else [*no*], num(r.curve_beyond_pct, digits: 0))).flatten(),
+  ),
+  caption: [Device − #lower(data.spm.reference) under the draws: median [#num(u.interval_pct, digits: 0) % interval]. Peaks are the mean over the used reps of each rep's peak. _Curve beyond_: the share of the rep where the interval of the curves' difference excludes zero.],
+)
+] else [
+#figure(
+  table(
+    columns: 6,
+    align: (left, left, right, right, right, right),
+    table.header[Exercise][Device][Load (kg)][Subjects][Peak difference survives][Inertial difference survives],
+    ..u.counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first), str(c.second))).flatten(),
+  ),
+  caption: [How many subjects' differences from the #lower(data.spm.reference) survive the central #num(u.interval_pct, digits: 0) % of the draws. Every comparison is in `tables/uncertainty_comparison.csv`.],
+)
+]
+
+#for f in u.findings [- #f
+]
+  ]
+}
+
+#if data.overload != none {
+  let o = data.overload
+  [
+= Overload check
+Every detected rep, valid or not, is checked against the protocol's limits: #o.rules.join("; "). #o.reps_checked reps were checked. A rep too fast to count is still a rep the joint had to bear, so invalid reps are checked too.
+
+#if o.flagged.len() > 0 [
+#figure(
+  table(
+    columns: 7,
+    align: (left, right, left, left, right, right, left),
+    table.header[Trial][Rep][Status][Measure][Value][Limit][Basis],
+    ..o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, [#num(f.value, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], [#num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], text(size: 7pt, f.basis))).flatten(),
+  ),
+  caption: [Reps that pass a limit#if o.flagged_total > o.flagged.len() [ (the first #o.flagged.len() of #o.flagged_total; all are in `tables/overload.csv`)]. Status: whether the rep was among those analysed.],
+)
+] else [No rep passes a limit.]
+
+#for f in o.findings [- #f
+]
+  ]
+}
 
 = Design analysis
 The paper's aim is a device that replaces free weights with less inertial load. This section asks the model plugins, for static postures across each exercise's range, how much inertia each device adds about the driven joint and which settings make it emulate each load. Nothing here is typed in: the numbers come from the same models as the torques above.

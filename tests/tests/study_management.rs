@@ -375,7 +375,11 @@ fn results_do_not_depend_on_the_number_of_jobs() {
         );
     }
     let (a, b) = (tables(&one), tables(&two));
-    assert_eq!(a.len(), 10, "five tables, each as CSV and Parquet");
+    assert_eq!(
+        a.len(),
+        22,
+        "eleven tables (five of the torques, six of the statistics, uncertainty and overload), each as CSV and Parquet"
+    );
     assert_eq!(a, b);
 }
 

@@ -72,6 +72,11 @@ pub enum FailureKind {
     TooFast,
     /// A 0.3 s gap in the elbow markers at the top of the lift: too long to fill.
     LongGap,
+    /// A rep that still counts but loads the joint harder: lift and lower in 0.75 of the target time each,
+    /// free of the tempo variability, so it stays inside the default validity windows (about 0.65 s from 2 %
+    /// of the range to the top) while its peak velocity rises by 1/0.75, its inertial torque by 1/0.75² and
+    /// its jerk by 1/0.75³ (2.4 times). It is what the overload check is there to catch.
+    Jerky,
 }
 
 mod defaults {

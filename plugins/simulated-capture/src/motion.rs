@@ -67,6 +67,10 @@ pub fn plan(
                 lift = 0.4 * request.lift_s;
                 lower = 0.4 * request.lower_s;
             }
+            Some(FailureKind::Jerky) => {
+                lift = 0.75 * request.lift_s;
+                lower = 0.75 * request.lower_s;
+            }
             Some(FailureKind::LongGap) | None => {}
         }
         reps.push(Rep {

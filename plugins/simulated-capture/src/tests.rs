@@ -96,6 +96,32 @@ fn failing_reps_and_gaps_are_where_configured() {
     assert!(nans >= 30, "{nans}");
 }
 
+/// A minimum-jerk move of amplitude A over T peaks at 1.875 A / T halfway: 1.875 × 90° / 0.75 s = 225 deg/s
+/// for the jerky rep against 168.75 deg/s for the others, with the tempo variability left on.
+#[test]
+fn jerky_rep_is_three_quarters_as_long_and_peaks_at_the_closed_form_velocity() {
+    let mut config = quiet();
+    config["failing_reps"] = serde_json::json!([{"rep": 2, "kind": "jerky"}]);
+    config["tempo_variability"] = serde_json::json!(0.04);
+    let t = SimulatedCapture::new(&config)
+        .expect("config")
+        .capture(&request("lateral_raise"))
+        .expect("capture");
+    let reps = t.meta["reps"].as_array().expect("reps");
+    let lift = |r: &serde_json::Value| {
+        r["peak_s"].as_f64().expect("peak") - r["start_s"].as_f64().expect("start")
+    };
+    assert!((lift(&reps[1]) - 0.75).abs() < 1e-9, "{}", lift(&reps[1]));
+    let velocity = t.get("truth.dtheta_u").expect("truth");
+    let onset = (reps[1]["start_s"].as_f64().expect("start") * 100.0).round() as usize;
+    let peak = velocity[onset..onset + 75]
+        .iter()
+        .fold(0.0f64, |m, v| m.max(*v))
+        .to_degrees();
+    // Sampled at 100 Hz, the peak at 0.375 s falls between samples: within 0.2 %.
+    assert!((peak / 225.0 - 1.0).abs() < 2e-3, "{peak}");
+}
+
 #[test]
 fn bad_configuration_is_refused() {
     for bad in [

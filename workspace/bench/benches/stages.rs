@@ -310,6 +310,8 @@ fn template() -> TrialOutcome {
                 peak_torque: 12.0,
                 mean_torque: 6.0,
                 peak_inertial: 3.0,
+                peak_shoulder_nm: 12.0,
+                peak_elbow_nm: 4.0,
                 inertia_eff: 0.3,
                 inertia_device: 0.0,
             })
@@ -318,6 +320,7 @@ fn template() -> TrialOutcome {
         curves: (1..=3).map(curve).collect(),
         recovery_error: Some(0.01),
         warnings: Vec::new(),
+        draws: None,
         series: None,
     }
 }

@@ -25,6 +25,11 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::stdout::write(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
+/// Typst and polars allocate small objects by the million; the system allocator was a tenth of a run's
+/// CPU time (BENCHMARKS.md).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 mod commands;
 mod date;
 mod design_output;
@@ -34,8 +39,10 @@ mod init;
 mod inspect_output;
 mod progress;
 mod provenance;
+mod report_checks;
 mod report_data;
 mod report_design;
+mod report_spm;
 mod run;
 mod scaffold;
 mod status;

@@ -44,6 +44,19 @@ fn cutoff_words(study: &Study, outcomes: &[TrialOutcome]) -> String {
 
 type Figures = Vec<(String, String)>;
 
+/// Point by point, the mean of the rows and their sample SD (NaN for a single row).
+fn mean_and_sd_across(rows: &[&Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
+    let points = rows.iter().map(|r| r.len()).min().unwrap_or(0);
+    let n = rows.len() as f64;
+    (0..points)
+        .map(|q| {
+            let m = rows.iter().map(|r| r[q]).sum::<f64>() / n;
+            let v = rows.iter().map(|r| (r[q] - m).powi(2)).sum::<f64>() / (n - 1.0);
+            (m, v.sqrt())
+        })
+        .unzip()
+}
+
 /// Fig. 6: one figure per exercise; the total torque above and its inertial part below, a column per subject,
 /// colour per load and a line style per device, the reference solid.
 fn torque_figures(
@@ -79,7 +92,15 @@ fn torque_figures(
         let joint_title = format!("{}{}", joint[..1].to_uppercase(), &joint[1..]);
         let mut totals = Vec::new();
         let mut inertials = Vec::new();
-        for subject in &study.subjects {
+        // A column per subject, or for a cohort one column of all subjects: mean ± SD across the subjects'
+        // mean curves (a column each would be unreadable).
+        let cohort = study.subjects.len() > crate::report_spm::FEW_SUBJECTS;
+        let groups: Vec<Vec<&armbench_core::plan::Subject>> = if cohort {
+            vec![study.subjects.iter().collect()]
+        } else {
+            study.subjects.iter().map(|s| vec![s]).collect()
+        };
+        for group in &groups {
             let (mut total, mut inertial) = (Vec::new(), Vec::new());
             for (di, device) in devices.iter().enumerate() {
                 for (&load, session) in device
@@ -87,16 +108,22 @@ fn torque_figures(
                     .iter()
                     .flat_map(|l| sessions.iter().map(move |s| (l, s)))
                 {
-                    let c = tables.curve(&Condition::new(
-                        &subject.params.id,
-                        &exercise.id,
-                        &device.id,
-                        load,
-                        session,
-                    ));
-                    if c.percent.is_empty() {
+                    let curves: Vec<_> = group
+                        .iter()
+                        .map(|subject| {
+                            tables.curve(&Condition::new(
+                                &subject.params.id,
+                                &exercise.id,
+                                &device.id,
+                                load,
+                                session,
+                            ))
+                        })
+                        .filter(|c| !c.percent.is_empty())
+                        .collect();
+                    let Some(first) = curves.first() else {
                         continue;
-                    }
+                    };
                     let when = if session.is_empty() {
                         String::new()
                     } else {
@@ -104,21 +131,41 @@ fn torque_figures(
                     };
                     let series = |mean: Vec<f64>, sd: Vec<f64>| CurveSeries {
                         label: format!("{} {load} kg{when}", device.name),
-                        percent: c.percent.clone(),
+                        percent: first.percent.clone(),
                         mean,
                         sd,
                         colour: loads.iter().position(|l| *l == load).unwrap_or(0)
                             + loads.len() * sessions.iter().position(|x| x == session).unwrap_or(0),
                         style: di,
+                        band: None,
                     };
-                    total.push(series(c.torque_mean.clone(), c.torque_sd.clone()));
-                    inertial.push(series(c.inertial_mean.clone(), c.inertial_sd.clone()));
+                    if cohort {
+                        let across = |pick: &dyn Fn(&armbench_core::tables::Curve) -> &Vec<f64>| {
+                            let rows: Vec<&Vec<f64>> = curves.iter().map(pick).collect();
+                            mean_and_sd_across(&rows)
+                        };
+                        let (m, sd) = across(&|c| &c.torque_mean);
+                        total.push(series(m, sd));
+                        let (m, sd) = across(&|c| &c.inertial_mean);
+                        inertial.push(series(m, sd));
+                    } else {
+                        total.push(series(first.torque_mean.clone(), first.torque_sd.clone()));
+                        inertial.push(series(
+                            first.inertial_mean.clone(),
+                            first.inertial_sd.clone(),
+                        ));
+                    }
                 }
             }
-            let who = if subject.params.id == subject.params.sex {
-                subject.params.id.clone()
+            let who = if cohort {
+                format!("all {} subjects", group.len())
             } else {
-                format!("{} ({})", subject.params.id, subject.params.sex)
+                let p = &group[0].params;
+                if p.id == p.sex {
+                    p.id.clone()
+                } else {
+                    format!("{} ({})", p.id, p.sex)
+                }
             };
             totals.push(TorquePanel {
                 title: format!("{who}: total"),
@@ -153,8 +200,13 @@ fn torque_figures(
             file: format!("figures/{name}.svg"),
             width_pct: (50 * columns as u32).clamp(50, 100),
             caption: format!(
-                "{}: {joint} torque over the repetition (top) and its inertial part (bottom), mean ± SD of the used reps{styles} (the paper's Fig. 6).",
+                "{}: {joint} torque over the repetition (top) and its inertial part (bottom), {}{styles} (the paper's Fig. 6).",
                 exercise.name,
+                if cohort {
+                    format!("mean ± SD across the {} subjects' mean curves of their used reps", study.subjects.len())
+                } else {
+                    "mean ± SD of the used reps".into()
+                }
             ),
         });
         figures.push((name, svg));
@@ -385,10 +437,25 @@ pub fn build(
         findings,
         comparison: crate::report_design::comparison(study, tables)?,
         design: crate::report_design::design(study, design),
+        spm: SpmSection::default(),
+        uncertainty: None,
+        overload: crate::report_checks::overload(study, tables),
         failures,
     };
     let mut figures = figures;
     let mut data = data;
+    let (spm, spm_figures) = crate::report_spm::section(study, tables)?;
+    data.spm = spm;
+    let mut extra = spm_figures;
+    if let Some((section, uncertainty_figures)) = crate::report_checks::uncertainty(study, tables)?
+    {
+        data.uncertainty = Some(section);
+        extra.extend(uncertainty_figures);
+    }
+    for (name, svg, entry) in extra {
+        data.figures.push(entry);
+        figures.push((name, svg));
+    }
     let (name, svg) = crate::report_design::inertia_figure(study, design)?;
     data.figures.push(FigureEntry {
         section: "design".into(),

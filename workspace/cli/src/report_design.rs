@@ -6,7 +6,7 @@ use armbench_core::plan::Study;
 use armbench_core::tables::StudyTables;
 use armbench_report::*;
 
-fn exercise_name(study: &Study, id: &str) -> String {
+pub(crate) fn exercise_name(study: &Study, id: &str) -> String {
     study
         .exercises
         .iter()
@@ -14,7 +14,7 @@ fn exercise_name(study: &Study, id: &str) -> String {
         .map_or(id.to_string(), |e| e.name.clone())
 }
 
-fn device_name(study: &Study, id: &str) -> String {
+pub(crate) fn device_name(study: &Study, id: &str) -> String {
     study
         .devices
         .iter()

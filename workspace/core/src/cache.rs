@@ -179,6 +179,13 @@ mod tests {
             recovery_error: Some(0.012),
             warnings: vec!["only 2 valid reps of the 3 to analyse".into()],
             series: None,
+            draws: Some(crate::analysis::uncertainty::TrialDraws {
+                points: 2,
+                torque: vec![1.0, 2.0, 1.5, 2.5],
+                peak_torque: vec![2.0, 2.5],
+                peak_inertial: vec![0.5, 0.25],
+                affine: true,
+            }),
         }
     }
 
@@ -197,6 +204,8 @@ mod tests {
         assert_eq!(samples.time_s[1], 0.01);
         assert!(samples.time_s[2].is_nan());
         assert_eq!(back.warnings, outcome().warnings);
+        let draws = back.draws.as_ref().expect("draws kept");
+        assert_eq!((draws.draws(), draws.curve(1)), (2, &[1.5, 2.5][..]));
         assert!(cache.load(&other, 3).is_none());
         assert!(cache.has(&key) && !cache.has(&other));
     }

@@ -13,7 +13,7 @@ use sha2::{Digest, Sha256};
 use crate::plan::Study;
 
 /// Changes whenever the cached layout does; the host's code identity is added to it at build time.
-pub const CACHE_FORMAT: u32 = 3;
+pub const CACHE_FORMAT: u32 = 4;
 
 /// The host's identity: its version, the cache layout, and a hash of its processing code.
 pub fn host_id() -> String {
@@ -136,6 +136,7 @@ pub fn trial_protocol(study: &Study, index: usize) -> Value {
         "repetitions": { "performed": study.performed, "analysed": study.analysed },
         "processing": processing(study),
         "capture": capture(study),
+        "uncertainty": study.statistics.uncertainty,
     })
 }
 

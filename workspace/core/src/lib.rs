@@ -2,6 +2,7 @@
 //!
 //! Functional core, imperative shell: everything here returns values or typed errors. Nothing prints.
 
+pub mod analysis;
 pub mod anthropometry;
 pub mod cache;
 pub mod comparison;

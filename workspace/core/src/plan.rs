@@ -100,6 +100,10 @@ pub struct Study {
     pub report_pdf: bool,
     /// Whether a run writes the `samples` table (`report.samples_table`).
     pub samples_table: bool,
+    /// SPM and the Monte Carlo uncertainty (`statistics`).
+    pub statistics: crate::analysis::Statistics,
+    /// Each subject's overload rules (`overload`); `None` when the protocol sets no limits.
+    pub overload: Option<crate::analysis::Overload>,
     pub subjects: Vec<Subject>,
     pub exercises: Vec<Exercise>,
     pub devices: Vec<Device>,
@@ -158,13 +162,13 @@ pub mod limits {
 }
 
 /// Collects problems with their places in the file.
-struct Checker<'a> {
+pub(crate) struct Checker<'a> {
     text: &'a str,
     problems: Vec<Problem>,
 }
 
 impl Checker<'_> {
-    fn fail(&mut self, path: impl Into<String>, message: impl Into<String>) {
+    pub(crate) fn fail(&mut self, path: impl Into<String>, message: impl Into<String>) {
         let path = path.into();
         let place = locate(self.text, &path);
         self.problems.push(Problem {
@@ -416,6 +420,13 @@ pub fn resolve_with(
             }
         })
         .collect();
+
+    let statistics = crate::analysis::settings::statistics(&mut c, &raw.statistics);
+    let strengths: Vec<_> = raw.subjects.iter().map(|s| s.strength_nm.clone()).collect();
+    let overload = raw
+        .overload
+        .as_ref()
+        .map(|o| crate::analysis::settings::overload(&mut c, o, &subjects, &strengths));
 
     let exercises: Vec<Exercise> = raw
         .exercises
@@ -917,6 +928,8 @@ pub fn resolve_with(
             .collect(),
         report_pdf: raw.report.pdf,
         samples_table: raw.report.samples_table,
+        statistics,
+        overload,
         subjects,
         exercises,
         devices,

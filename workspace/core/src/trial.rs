@@ -100,9 +100,14 @@ pub struct RepRecord {
     pub peak_s: f64,
     pub offset_s: f64,
     pub peak_velocity_deg_s: f64,
+    /// Driven-joint torque, N·m, signed at its largest magnitude.
     pub peak_torque: f64,
     pub mean_torque: f64,
     pub peak_inertial: f64,
+    /// Each joint's total torque at its largest magnitude over the rep, signed, N·m: the overload check reads
+    /// both joints, driven or not.
+    pub peak_shoulder_nm: f64,
+    pub peak_elbow_nm: f64,
     pub inertia_eff: f64,
     pub inertia_device: f64,
 }
@@ -143,6 +148,8 @@ pub struct TrialOutcome {
     pub recovery_error: Option<f64>,
     pub warnings: Vec<String>,
     pub series: Option<TrialSeries>,
+    /// The Monte Carlo draws of the used reps, when the protocol asks for the uncertainty.
+    pub draws: Option<crate::analysis::uncertainty::TrialDraws>,
 }
 
 impl TrialOutcome {
@@ -153,6 +160,7 @@ impl TrialOutcome {
             samples: None,
             curves: Vec::new(),
             series: None,
+            draws: None,
             ..self
         }
     }
@@ -595,6 +603,8 @@ pub fn run<'p>(
                 finite.iter().sum::<f64>() / finite.len() as f64
             },
             peak_inertial: max_abs_signed(window(tau[driven + 1]).into_iter()),
+            peak_shoulder_nm: max_abs_signed(window(tau[0]).into_iter()),
+            peak_elbow_nm: max_abs_signed(window(tau[4]).into_iter()),
             inertia_eff: tau[8][w.peak],
             inertia_device: tau[9][w.peak],
         });
@@ -612,6 +622,47 @@ pub fn run<'p>(
     }
     let recovery_error =
         (err_n > 0 && truth_peak > 0.0).then(|| (err2 / err_n as f64).sqrt() / truth_peak);
+    let draws = match &study.statistics.uncertainty {
+        Some(u) if judged.iter().any(|r| r.used) => {
+            let windows: Vec<(usize, usize)> = judged
+                .iter()
+                .filter(|r| r.used)
+                .map(|r| (r.window.onset, r.window.offset))
+                .collect();
+            let used_rows = used_kinematics(&kinematics, &windows);
+            let rows: usize = windows.iter().map(|(from, to)| to - from + 1).sum();
+            let names = [torque_columns::ALL[driven], torque_columns::ALL[driven + 1]];
+            let propagated =
+                crate::analysis::uncertainty::propagate(subject, u, points, |params| {
+                    let request = TorqueRequest {
+                        subject: params.clone(),
+                        ..torque_request.clone()
+                    };
+                    let t = model
+                        .call(&request, &used_rows)
+                        .map_err(plugin_error(trial))?;
+                    check_columns(trial, plugins.model, &t, &names, rows, &vec![false; rows])?;
+                    let split = |name: &str| {
+                        let column = t.get(name).unwrap_or_default();
+                        let mut at = 0;
+                        windows
+                            .iter()
+                            .map(|(from, to)| {
+                                let part = column[at..at + to - from + 1].to_vec();
+                                at += to - from + 1;
+                                part
+                            })
+                            .collect()
+                    };
+                    Ok(crate::analysis::uncertainty::RepTorques {
+                        torque: split(names[0]),
+                        inertial: split(names[1]),
+                    })
+                })?;
+            Some(propagated)
+        }
+        _ => None,
+    };
     if gap_report.left_runs > 0 {
         warnings.push(format!(
             "{} marker gaps ({} samples) were longer than {} s and left unfilled",
@@ -635,7 +686,21 @@ pub fn run<'p>(
         curves,
         recovery_error,
         warnings,
+        draws,
     })
+}
+
+/// The kinematics of the used reps only, one after the other: what each Monte Carlo draw sends to the model.
+fn used_kinematics(k: &[Vec<f64>; 6], windows: &[(usize, usize)]) -> Table {
+    let mut t = Table::new();
+    for (name, values) in kinematic_columns::ALL.iter().zip(k) {
+        let rows = windows
+            .iter()
+            .flat_map(|&(from, to)| values[from..=to].iter().copied())
+            .collect();
+        t.push(*name, rows);
+    }
+    t
 }
 
 /// The column stem of a marker label: the label itself, or the one prefixed column `Subject:label` when the source

@@ -18,6 +18,11 @@ pub struct ReportData {
     pub findings: Vec<String>,
     pub comparison: Comparison,
     pub design: DesignSection,
+    pub spm: crate::SpmSection,
+    /// `None` without `statistics.uncertainty`.
+    pub uncertainty: Option<crate::UncertaintySection>,
+    /// `None` without `overload`.
+    pub overload: Option<crate::OverloadSection>,
     /// Trials (or steps) that failed while the rest of the study went on.
     pub failures: Vec<FailureEntry>,
 }

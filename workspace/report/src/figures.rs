@@ -6,7 +6,7 @@
 use plotters::prelude::*;
 
 /// The font family named in the SVG; Typst resolves it from its embedded fonts.
-const FONT: &str = "Libertinus Serif";
+pub(crate) const FONT: &str = "Libertinus Serif";
 const COLOURS: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 96, 39),
@@ -16,7 +16,7 @@ const COLOURS: [RGBColor; 6] = [
     RGBColor(127, 127, 127),
 ];
 
-fn colour(k: usize) -> RGBColor {
+pub(crate) fn colour(k: usize) -> RGBColor {
     COLOURS[k % COLOURS.len()]
 }
 
@@ -30,6 +30,47 @@ pub struct CurveSeries {
     pub colour: usize,
     /// Line style, one per device: 0 solid (the reference), then dashed, dotted, long-dashed, … (see [`DASHES`]).
     pub style: usize,
+    /// A band other than mean ± SD, e.g. a Monte Carlo interval; `sd` is then not drawn.
+    pub band: Option<Band>,
+}
+
+/// The two edges of a band around a curve, and what the legend calls it.
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub low: Vec<f64>,
+    pub high: Vec<f64>,
+    pub name: String,
+}
+
+impl CurveSeries {
+    /// The band's edges: the series' own band, or mean ± SD.
+    fn edges(&self) -> (Vec<f64>, Vec<f64>) {
+        match &self.band {
+            Some(b) => (b.low.clone(), b.high.clone()),
+            None => {
+                let sd = |k: usize| {
+                    self.sd
+                        .get(k)
+                        .copied()
+                        .filter(|v| v.is_finite())
+                        .unwrap_or(0.0)
+                        .max(0.0)
+                };
+                (
+                    self.mean
+                        .iter()
+                        .enumerate()
+                        .map(|(k, m)| m - sd(k))
+                        .collect(),
+                    self.mean
+                        .iter()
+                        .enumerate()
+                        .map(|(k, m)| m + sd(k))
+                        .collect(),
+                )
+            }
+        }
+    }
 }
 
 /// The (dash, gap) lengths of styles 1, 2, … in pixels; style 0 is solid. With more devices than this the
@@ -61,13 +102,11 @@ fn range_of<'a>(panels: impl Iterator<Item = &'a TorquePanel>) -> (f64, f64) {
     let mut lo: f64 = 0.0;
     let mut hi: f64 = 0.0;
     for s in panels.flat_map(|p| &p.series) {
-        for (m, sd) in s.mean.iter().zip(&s.sd) {
-            let sd = if sd.is_finite() { *sd } else { 0.0 };
-            for v in [m + sd, m - sd] {
-                if v.is_finite() {
-                    lo = lo.min(v);
-                    hi = hi.max(v);
-                }
+        let (low, high) = s.edges();
+        for &v in s.mean.iter().chain(&low).chain(&high) {
+            if v.is_finite() {
+                lo = lo.min(v);
+                hi = hi.max(v);
             }
         }
     }
@@ -76,7 +115,7 @@ fn range_of<'a>(panels: impl Iterator<Item = &'a TorquePanel>) -> (f64, f64) {
     (lo - 0.06 * span, hi + 0.5 * span)
 }
 
-fn err(e: impl std::fmt::Display) -> String {
+pub(crate) fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
@@ -89,18 +128,13 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
     s: &CurveSeries,
 ) -> Result<(), String> {
     let c = colour(s.colour);
+    let (low, high) = s.edges();
     let band: Vec<(f64, f64)> = s
         .percent
         .iter()
-        .zip(s.mean.iter().zip(&s.sd))
-        .map(|(p, (m, sd))| (*p, m + sd.max(0.0)))
-        .chain(
-            s.percent
-                .iter()
-                .zip(s.mean.iter().zip(&s.sd))
-                .rev()
-                .map(|(p, (m, sd))| (*p, m - sd.max(0.0))),
-        )
+        .copied()
+        .zip(high)
+        .chain(s.percent.iter().copied().zip(low).rev())
         .filter(|(_, v)| v.is_finite())
         .collect();
     chart
@@ -116,7 +150,10 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
         .zip(s.mean.iter().copied())
         .filter(|(_, v)| v.is_finite())
         .collect();
-    let label = format!("{}: mean ± SD", s.label);
+    let label = match &s.band {
+        Some(b) => format!("{}: mean, {}", s.label, b.name),
+        None => format!("{}: mean ± SD", s.label),
+    };
     if let Some((on, off)) = dash(s.style) {
         chart
             .draw_series(DashedLineSeries::new(mean, on, off, c.stroke_width(2)))
@@ -173,6 +210,7 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
                 .label_style((FONT, 15))
                 .axis_desc_style((FONT, 17))
                 .light_line_style(RGBColor(235, 235, 235))
+                .max_light_lines(1)
                 .x_labels(6)
                 .y_labels(7)
                 .x_label_formatter(&|v| format!("{v:.0}"))

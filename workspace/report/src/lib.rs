@@ -1,15 +1,19 @@
 //! The report: figures drawn with plotters as SVG, and the embedded Typst compiler that turns the study's data
 //! into a PDF. It knows nothing of polars or plugins: it renders the plain [`ReportData`] it is given.
 
+mod analysis_data;
 mod data;
 mod figures;
+mod spm_figure;
 mod world;
 
+pub use analysis_data::*;
 pub use data::*;
 pub use figures::{
-    CurveSeries, DASHES, InertiaGroup, TorquePanel, inertia_figure, style_name, thousands,
+    Band, CurveSeries, DASHES, InertiaGroup, TorquePanel, inertia_figure, style_name, thousands,
     torque_figure,
 };
+pub use spm_figure::{SpmPanel, spm_figure};
 
 use std::path::Path;
 

@@ -5,7 +5,8 @@
 //! dᵢ = a[i] − b[i] and the t field t(q) = d̄(q) / (s(q)/√n) with ν = n − 1 (`field`); the residuals give the
 //! field's smoothness as a FWHM and the resel counts (`smoothness`); the expected Euler characteristic of a 1D t
 //! field gives the critical threshold t* (`rft`); the runs beyond ±t* are the clusters, each with a p value
-//! from its extent (`clusters`). `paired_ttest` does all of it.
+//! from its extent (`clusters`). `paired_ttest` does all of it; `two_sample_ttest` does the same for two
+//! independent sets (one subject's reps with two devices).
 //!
 //! Sources, each stated where it is used: Pataky (2012) for 1D SPM; Worsley et al. (1996) and Adler's EC
 //! densities for the threshold; Kiebel et al. (1999) for the FWHM from normalised residuals; Friston et al.
@@ -26,6 +27,7 @@ mod special;
 pub mod student_t;
 #[cfg(test)]
 mod synthetic;
+pub mod two_sample;
 
 pub use clusters::{Cluster, Sign, find_clusters};
 pub use error::SpmError;
@@ -34,3 +36,4 @@ pub use paired::{SpmResult, paired_ttest, paired_ttest_with};
 pub use rft::{Rft, Tails};
 pub use smoothness::{Resels, estimate_fwhm};
 pub use student_t::StudentT;
+pub use two_sample::{two_sample_t_field, two_sample_ttest};

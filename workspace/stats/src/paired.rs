@@ -2,7 +2,7 @@
 
 use crate::clusters::{Cluster, find_clusters};
 use crate::error::SpmError;
-use crate::field::paired_t_field;
+use crate::field::{TField, paired_t_field};
 use crate::rft::{Rft, Tails};
 use crate::smoothness::{Resels, estimate_fwhm};
 
@@ -11,10 +11,11 @@ use crate::smoothness::{Resels, estimate_fwhm};
 pub struct SpmResult {
     /// t(q) of the differences a − b.
     pub t: Vec<f64>,
-    /// Mean and sample standard deviation of the differences at each node.
+    /// Mean difference at each node, and the standard deviation its t divides by: of the paired differences,
+    /// or the pooled one of a two-sample test.
     pub mean_difference: Vec<f64>,
     pub sd_difference: Vec<f64>,
-    /// ν = n − 1.
+    /// ν = n − 1 (paired) or n_a + n_b − 2 (two-sample).
     pub df: f64,
     /// Estimated from the residuals, in nodes; +∞ for a field with no roughness at all.
     pub fwhm: f64,
@@ -55,6 +56,11 @@ pub fn paired_ttest_with(
         return Err(SpmError::InvalidAlpha { found: alpha });
     }
     let field = paired_t_field(a, b)?;
+    infer(field, alpha, tails)
+}
+
+/// From a t field to its threshold and clusters: the part of the test that does not depend on the design.
+pub(crate) fn infer(field: TField, alpha: f64, tails: Tails) -> Result<SpmResult, SpmError> {
     let fwhm = estimate_fwhm(&field.residuals)?;
     let resels = Resels::interval(field.t.len(), fwhm)?;
     let rft = Rft::new(field.df, resels, tails)?;

@@ -4,6 +4,7 @@ mod error;
 mod load;
 mod locate;
 mod raw;
+mod raw_analysis;
 mod values;
 
 #[cfg(test)]
@@ -13,4 +14,5 @@ pub use error::{Problem, ProtocolError};
 pub use load::{load, load_str};
 pub use locate::locate;
 pub use raw::*;
+pub use raw_analysis::*;
 pub use values::{Cutoff, Fraction, NonNegative, Positive};

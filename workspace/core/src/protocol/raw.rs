@@ -26,6 +26,11 @@ pub struct RawProtocol {
     pub capture: RawCapture,
     pub source: RawSource,
     #[serde(default)]
+    pub statistics: super::RawStatistics,
+    /// Limits on each rep's load; left out, no rep is checked.
+    #[serde(default)]
+    pub overload: Option<super::RawOverload>,
+    #[serde(default)]
     pub report: RawReport,
     /// Extra folders to search for plugins, relative to this file.
     #[serde(default)]
@@ -60,6 +65,10 @@ pub struct RawSubject {
     pub sex: Sex,
     pub body_mass_kg: Positive,
     pub segments: RawSegments,
+    /// Reference strength, N·m: e.g. the maximal isometric torque measured at each joint. Needed only by the
+    /// overload limits given as a percentage of strength.
+    #[serde(default)]
+    pub strength_nm: Option<super::RawJoints>,
 }
 
 #[derive(Clone, Debug, Deserialize, JsonSchema)]

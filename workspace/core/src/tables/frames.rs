@@ -108,7 +108,7 @@ pub fn samples(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFra
     frame(columns)
 }
 
-const REP_MEASURES: [&str; 13] = [
+const REP_MEASURES: [&str; 15] = [
     "onset_s",
     "peak_s",
     "offset_s",
@@ -119,6 +119,8 @@ const REP_MEASURES: [&str; 13] = [
     "peak_torque_nm",
     "mean_torque_nm",
     "peak_inertial_nm",
+    "peak_shoulder_nm",
+    "peak_elbow_nm",
     "inertia_eff_kg_m2",
     "inertia_device_kg_m2",
     "inertial_share",
@@ -130,7 +132,7 @@ pub struct Reps {
     trial: Vec<u32>,
     joint: Vec<String>,
     rep: Vec<u32>,
-    measures: [Vec<f64>; 13],
+    measures: [Vec<f64>; 15],
     valid: Vec<bool>,
     reason: Vec<String>,
     used: Vec<bool>,
@@ -155,6 +157,8 @@ impl Reps {
                 r.peak_torque,
                 r.mean_torque,
                 r.peak_inertial,
+                r.peak_shoulder_nm,
+                r.peak_elbow_nm,
                 r.inertia_eff,
                 r.inertia_device,
                 (r.peak_inertial / r.peak_torque).abs(),

@@ -39,6 +39,9 @@ pub struct Curve {
     pub torque_sd: Vec<f64>,
     pub inertial_mean: Vec<f64>,
     pub inertial_sd: Vec<f64>,
+    /// The Monte Carlo band of `torque_mean` (`statistics.uncertainty`); empty without one.
+    pub band_low: Vec<f64>,
+    pub band_high: Vec<f64>,
 }
 
 /// A condition as the protocol names it: subject, exercise and device ids, load and session.
@@ -70,6 +73,8 @@ pub struct Curves {
     by_condition: HashMap<Condition, usize>,
     percent: Vec<f64>,
     curves: Vec<Option<Curve>>,
+    /// Each used rep's driven-joint torque curve, kept for the within-subject SPM.
+    reps: Vec<Vec<Vec<f64>>>,
 }
 
 impl Curves {
@@ -96,6 +101,31 @@ impl Curves {
                 .map(|k| 100.0 * k as f64 / (points - 1) as f64)
                 .collect(),
             curves: vec![None; study.trials.len()],
+            reps: vec![Vec::new(); study.trials.len()],
+        }
+    }
+
+    /// The trial that ran `condition`.
+    pub fn trial(&self, condition: &Condition) -> Option<usize> {
+        self.by_condition.get(condition).copied()
+    }
+
+    /// Keeps a trial's used reps' torque curves.
+    pub fn set_reps(&mut self, trial: usize, reps: Vec<Vec<f64>>) {
+        self.reps[trial] = reps;
+    }
+
+    /// The used reps' torque curves of `condition`; empty when it has none.
+    pub fn reps(&self, condition: &Condition) -> &[Vec<f64>] {
+        self.trial(condition)
+            .map_or(&[], |i| self.reps[i].as_slice())
+    }
+
+    /// Sets the Monte Carlo band of a trial's curve, once the curve is in.
+    pub fn set_band(&mut self, trial: usize, low: Vec<f64>, high: Vec<f64>) {
+        if let Some(Some(c)) = self.curves.get_mut(trial) {
+            c.band_low = low;
+            c.band_high = high;
         }
     }
 

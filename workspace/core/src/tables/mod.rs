@@ -1,11 +1,12 @@
-//! The study tables (polars): `samples`, `reps`, `summary`, `curves` and `comparison`, written as Parquet and
-//! CSV. Column names and units are documented in `protocols/README.md` ("Tables"); changing them is a
+//! The study tables (polars): `samples`, `reps`, `summary`, `curves` and `comparison`, and the tables of the
+//! study's questions (`analysis`: SPM, uncertainty, overload), written as Parquet and CSV. Column names and units are documented in `protocols/README.md` ("Tables"); changing them is a
 //! versioned event.
 //!
 //! The tables are built as the trials come in ([`Sink`]): the per-sample and per-point tables are written in
 //! row groups a batch of trials at a time, and only the per-rep rows and one mean curve per trial stay in
 //! memory for the summary, the comparison and the report.
 
+mod analysis;
 mod frames;
 mod lookup;
 mod sink;
@@ -15,6 +16,7 @@ use polars::prelude::*;
 use crate::comparison;
 use crate::plan::Study;
 
+pub use analysis::UncertaintyRow;
 pub use frames::KEYS;
 pub use lookup::{ComparisonRow, Condition, Curve, Curves, SummaryRow};
 pub use sink::{Sink, TableOptions};
@@ -27,6 +29,14 @@ pub struct StudyTables {
     pub comparison: DataFrame,
     /// Each condition's mean curve, by its key.
     pub curves: Curves,
+    /// Every SPM{t} test, across subjects first.
+    pub spm: Vec<crate::analysis::spm::SpmTest>,
+    /// Each comparison under the Monte Carlo draws; empty without `statistics.uncertainty`.
+    pub uncertainty: Vec<UncertaintyRow>,
+    /// Trials with draws, and how many of them the affine shortcut served.
+    pub draw_trials: (usize, usize),
+    /// Every rep against every overload rule; empty without `overload`.
+    pub overload: Vec<crate::analysis::overload::Check>,
 }
 
 fn summary_table(reps: &DataFrame, trials: &DataFrame) -> PolarsResult<DataFrame> {

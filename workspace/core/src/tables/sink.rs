@@ -9,9 +9,12 @@ use polars::io::csv::write::BatchedWriter as CsvBatches;
 use polars::io::parquet::write::BatchedWriter as ParquetBatches;
 use polars::prelude::*;
 
+use super::analysis;
 use super::frames::{self, Reps, Trials};
 use super::lookup::{Curve, Curves, numbers};
 use super::{StudyTables, comparison_table, summary_table};
+use crate::analysis::overload::{self, Check};
+use crate::analysis::uncertainty::TrialDraws;
 use crate::plan::Study;
 use crate::trial::TrialOutcome;
 
@@ -80,6 +83,9 @@ pub struct Sink<'a> {
     reps: Reps,
     trials: Trials,
     curves: Curves,
+    checks: Vec<Check>,
+    /// By trial index.
+    draws: Vec<Option<TrialDraws>>,
 }
 
 impl<'a> Sink<'a> {
@@ -94,6 +100,8 @@ impl<'a> Sink<'a> {
             reps: Reps::default(),
             trials: Trials::default(),
             curves: Curves::new(study),
+            checks: Vec::new(),
+            draws: vec![None; study.trials.len()],
         }
     }
 
@@ -103,6 +111,14 @@ impl<'a> Sink<'a> {
         for o in batch {
             self.reps.add(o);
             self.trials.add(o);
+            self.checks.extend(overload::check(study, o));
+            if study.statistics.spm.within_subject {
+                let reps = o.curves.iter().map(|c| c.torque.clone()).collect();
+                self.curves.set_reps(o.trial, reps);
+            }
+            if let Some(d) = &o.draws {
+                self.draws[o.trial] = Some(d.clone());
+            }
         }
         if self.options.samples {
             let df = frames::samples(study, batch)?;
@@ -142,6 +158,8 @@ impl<'a> Sink<'a> {
                     torque_sd: slice(&torque_sd, start..end),
                     inertial_mean: inertial[start..end].to_vec(),
                     inertial_sd: slice(&inertial_sd, start..end),
+                    band_low: Vec::new(),
+                    band_high: Vec::new(),
                 },
             );
             start = end;
@@ -175,11 +193,38 @@ impl<'a> Sink<'a> {
             summary: DataFrame::empty(),
             comparison: DataFrame::empty(),
             curves: self.curves,
+            spm: Vec::new(),
+            uncertainty: Vec::new(),
+            draw_trials: (
+                self.draws.iter().flatten().count(),
+                self.draws.iter().flatten().filter(|d| d.affine).count(),
+            ),
+            overload: std::mem::take(&mut self.checks),
         };
         tables.comparison = comparison_table(study, &summary, &tables.curves)?;
         write_whole(&self.dir, "reps", &mut reps)?;
         write_whole(&self.dir, "summary", &mut summary)?;
         write_whole(&self.dir, "comparison", &mut tables.comparison)?;
+        tables.spm = crate::analysis::spm::tests(study, &tables.curves);
+        let [mut tests, mut clusters, mut field] = analysis::spm(study, &tables.spm)?;
+        write_whole(&self.dir, "spm", &mut tests)?;
+        write_whole(&self.dir, "spm_clusters", &mut clusters)?;
+        write_whole(&self.dir, "spm_field", &mut field)?;
+        if let Some(u) = &study.statistics.uncertainty {
+            let mut bands = analysis::bands(study, &mut tables.curves, &self.draws, u.interval)?;
+            let (mut compared, rows) =
+                analysis::uncertainty_comparison(study, &tables.curves, &self.draws, u.interval)?;
+            write_whole(&self.dir, "uncertainty", &mut bands)?;
+            write_whole(&self.dir, "uncertainty_comparison", &mut compared)?;
+            tables.uncertainty = rows;
+        }
+        if study.overload.is_some() {
+            write_whole(
+                &self.dir,
+                "overload",
+                &mut analysis::overload(study, &tables.overload)?,
+            )?;
+        }
         tables.reps = reps;
         tables.summary = summary;
         Ok(tables)
