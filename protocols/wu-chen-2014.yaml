@@ -162,13 +162,14 @@ statistics:
     interval: 0.95
     cv: { mass: 0.10, com_ratio: 0.05, gyration_ratio: 0.05 }
 
-# Illustrative limits, not the paper's: it reports no strength or safety thresholds. The male curl's 3 kg
-# dumbbell trial has a jerky rep (below) for the check to catch.
+# Illustrative limits, not the paper's: it reports no strength or safety thresholds. A curl's 130° in 1 s peaks
+# near 245 deg/s (minimum jerk: 1.875 × range / time), so the velocity limit sits above it; the male 3 kg
+# dumbbell curl has a jerky rep (source.trials below) for the check to catch.
 overload:
   limits:
     peak_torque_nm: { shoulder: 35, elbow: 15 }
-    inertial_share: 0.35
-    peak_velocity_deg_s: 200
+    inertial_share: 0.6
+    peak_velocity_deg_s: 280
 
 report:
   authors: [armbench]

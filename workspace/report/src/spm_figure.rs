@@ -164,8 +164,7 @@ mod tests {
         assert!(svg.contains("t* = 3.00"));
         // One shaded cluster in the palette's second colour, at 45 % opacity.
         assert_eq!(
-            svg.matches("opacity=\"0.45\" fill=\"#D66027\"")
-                .count(),
+            svg.matches("opacity=\"0.45\" fill=\"#D66027\"").count(),
             1,
             "{svg}"
         );

@@ -111,7 +111,7 @@ pub(crate) fn statistics(c: &mut Checker, raw: &RawStatistics) -> Statistics {
             c.fail(
                 "statistics.uncertainty.draws",
                 format!(
-                    "expected 20 to 10000 draws (fewer cannot place a 95 % band's ends), found {}",
+                    "expected 20 to 10000 draws (fewer cannot place the ends of a band), found {}",
                     u.draws
                 ),
             );

@@ -1,0 +1,415 @@
+//! The study's questions, run by the real binary on the bundled protocol: the overload check, the SPM{t}
+//! tests and the Monte Carlo bands, each against values derived here from the tables' own inputs or from
+//! closed forms.
+
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+use armbench_e2e::tables::{f64s, read, strs};
+use armbench_e2e::{armbench, bundled, stderr, variant};
+use polars::prelude::*;
+
+fn run_into(protocol: &std::path::Path, out: &std::path::Path) {
+    let o = armbench(&[
+        "run",
+        protocol.to_str().expect("utf-8"),
+        "--out",
+        out.to_str().expect("utf-8"),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "armbench run failed:\n{}", stderr(&o));
+}
+
+fn bundled_run() -> &'static PathBuf {
+    static OUT: OnceLock<PathBuf> = OnceLock::new();
+    OUT.get_or_init(|| {
+        let out = tempfile::tempdir().expect("tempdir").keep().join("out");
+        run_into(&bundled(), &out);
+        out
+    })
+}
+
+fn bools(df: &DataFrame, name: &str) -> Vec<bool> {
+    df.column(name)
+        .expect("column")
+        .bool()
+        .expect("bool")
+        .iter()
+        .map(|v| v.unwrap_or(false))
+        .collect()
+}
+
+/// A minimum-jerk move of amplitude A in T seconds peaks at 1.875 A / T: the jerky rep (0.75 of the 1 s
+/// lift) of the 130° curl at 325 deg/s, an ordinary rep at 244 deg/s. The limit of 280 deg/s lies between.
+#[test]
+fn the_jerky_rep_is_flagged_at_its_closed_form_velocity_and_ordinary_reps_pass() {
+    let o = read(bundled_run(), "overload");
+    let (subject, exercise, device, rule) = (
+        strs(&o, "subject"),
+        strs(&o, "exercise"),
+        strs(&o, "device"),
+        strs(&o, "rule"),
+    );
+    let (load, value, limit) = (f64s(&o, "load_kg"), f64s(&o, "value"), f64s(&o, "limit"));
+    let rep = f64s(&o, "rep");
+    let (flagged, valid) = (bools(&o, "flagged"), bools(&o, "valid"));
+    let mut ordinary = 0;
+    for i in 0..o.height() {
+        if exercise[i] != "curl" || rule[i] != "peak_velocity_deg_s" {
+            continue;
+        }
+        assert_eq!(limit[i], 280.0);
+        let jerky =
+            subject[i] == "male" && device[i] == "dumbbell" && load[i] == 3.0 && rep[i] == 2.0;
+        let too_fast =
+            subject[i] == "female" && device[i] == "dumbbell" && load[i] == 1.0 && rep[i] == 1.0;
+        if jerky {
+            // Range variability (3 % SD) and the 4 Hz filter move it by a few per cent.
+            assert!(
+                (value[i] / 325.0 - 1.0).abs() < 0.1,
+                "jerky rep at {} deg/s",
+                value[i]
+            );
+            assert!(
+                flagged[i] && valid[i],
+                "the jerky rep counts and is flagged"
+            );
+        } else if too_fast {
+            // 0.4 of the target time: 1.875 × 130 / 0.4 = 609 deg/s, invalid but checked all the same.
+            assert!((value[i] / 609.4 - 1.0).abs() < 0.1, "{}", value[i]);
+            assert!(flagged[i] && !valid[i]);
+        } else {
+            assert!((value[i] / 243.75 - 1.0).abs() < 0.15, "{}", value[i]);
+            assert!(!flagged[i], "an ordinary curl rep at {} deg/s", value[i]);
+            ordinary += 1;
+        }
+    }
+    // 2 subjects × 2 devices × 2 loads × 5 reps, less the two above.
+    assert_eq!(ordinary, 38);
+}
+
+/// The two-sample t of the used reps at 0 % and 100 % of the rep is the t of their first and last samples:
+/// computed here from the samples table, it must be the SPM field's value at those points.
+#[test]
+fn the_within_subject_field_is_the_two_sample_t_of_the_reps() {
+    let out = bundled_run();
+    let samples = read(out, "samples");
+    let (subject, exercise, load) = (
+        strs(&samples, "subject"),
+        strs(&samples, "exercise"),
+        f64s(&samples, "load_kg"),
+    );
+    let device = strs(&samples, "device");
+    let (rep, sample, tau) = (
+        f64s(&samples, "rep"),
+        f64s(&samples, "sample"),
+        f64s(&samples, "tau_shoulder"),
+    );
+    let used = bools(&samples, "used");
+    let ends = |d: &str| -> (Vec<f64>, Vec<f64>) {
+        let rows: Vec<usize> = (0..samples.height())
+            .filter(|&i| {
+                subject[i] == "male"
+                    && exercise[i] == "lateral-raise"
+                    && load[i] == 1.0
+                    && device[i] == d
+                    && used[i]
+            })
+            .collect();
+        let mut first = Vec::new();
+        let mut last = Vec::new();
+        for r in [1.0, 2.0, 3.0, 4.0, 5.0] {
+            let of: Vec<usize> = rows.iter().copied().filter(|&i| rep[i] == r).collect();
+            if let (Some(&a), Some(&b)) = (of.first(), of.last()) {
+                assert_eq!(sample[a], 0.0);
+                first.push(tau[a]);
+                last.push(tau[b]);
+            }
+        }
+        (first, last)
+    };
+    let two_sample = |a: &[f64], b: &[f64]| {
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+        let (ma, mb) = (mean(a), mean(b));
+        let ss = a.iter().map(|x| (x - ma).powi(2)).sum::<f64>()
+            + b.iter().map(|x| (x - mb).powi(2)).sum::<f64>();
+        let df = (a.len() + b.len() - 2) as f64;
+        let s = (ss / df).sqrt();
+        (ma - mb) / (s * (1.0 / a.len() as f64 + 1.0 / b.len() as f64).sqrt())
+    };
+    let (exo_first, exo_last) = ends("exoskeleton");
+    let (db_first, db_last) = ends("dumbbell");
+    assert_eq!((exo_first.len(), db_first.len()), (3, 3));
+    let field = read(out, "spm_field");
+    let (design, fs, fe, fl, point, t) = (
+        strs(&field, "design"),
+        strs(&field, "subject"),
+        strs(&field, "exercise"),
+        f64s(&field, "load_kg"),
+        f64s(&field, "point"),
+        f64s(&field, "t"),
+    );
+    let at = |p: f64| {
+        (0..field.height())
+            .find(|&i| {
+                design[i] == "within_subject"
+                    && fs[i] == "male"
+                    && fe[i] == "lateral-raise"
+                    && fl[i] == 1.0
+                    && point[i] == p
+            })
+            .map(|i| t[i])
+            .expect("field row")
+    };
+    for (p, a, b) in [(0.0, &exo_first, &db_first), (100.0, &exo_last, &db_last)] {
+        let expected = two_sample(a, b);
+        assert!(
+            (at(p) - expected).abs() < 1e-9 * expected.abs().max(1.0),
+            "point {p}: {} vs {expected}",
+            at(p)
+        );
+    }
+    // Three reps with each device: ν = 3 + 3 − 2.
+    let tests = read(out, "spm");
+    let (design, df, note) = (
+        strs(&tests, "design"),
+        f64s(&tests, "df"),
+        strs(&tests, "note"),
+    );
+    for i in 0..tests.height() {
+        if design[i] == "within_subject" {
+            assert_eq!(df[i], 4.0);
+        } else {
+            assert!(
+                note[i].starts_with("2 subjects have both curves"),
+                "{}",
+                note[i]
+            );
+        }
+    }
+}
+
+/// With no spread every draw is the nominal arm: each band closes on the mean curve, and each paired
+/// difference is the comparison table's peak difference.
+#[test]
+fn no_spread_closes_the_bands_on_the_nominal_curves() {
+    let dir = tempfile::tempdir().expect("tempdir").keep();
+    let protocol = variant(
+        &dir,
+        "no-spread.yaml",
+        &[(
+            "cv: { mass: 0.10, com_ratio: 0.05, gyration_ratio: 0.05 }",
+            "cv: { mass: 0, com_ratio: 0, gyration_ratio: 0 }",
+        )],
+    );
+    let out = dir.join("out");
+    run_into(&protocol, &out);
+    let curves = read(&out, "curves");
+    let bands = read(&out, "uncertainty");
+    assert_eq!(
+        curves.height(),
+        bands.height(),
+        "a band point per curve point"
+    );
+    let key = |i: usize, cols: &[Vec<String>], load: &[f64], pct: &[f64]| {
+        format!(
+            "{}/{}/{}/{}/{:.4}",
+            cols[0][i], cols[1][i], cols[2][i], load[i], pct[i]
+        )
+    };
+    let ckeys: Vec<Vec<String>> = ["subject", "exercise", "device"]
+        .iter()
+        .map(|c| strs(&curves, c))
+        .collect();
+    let bkeys: Vec<Vec<String>> = ["subject", "exercise", "device"]
+        .iter()
+        .map(|c| strs(&bands, c))
+        .collect();
+    let (cl, cp, mean) = (
+        f64s(&curves, "load_kg"),
+        f64s(&curves, "percent"),
+        f64s(&curves, "torque_mean_nm"),
+    );
+    let (bl, bp) = (f64s(&bands, "load_kg"), f64s(&bands, "percent"));
+    let (low, high) = (
+        f64s(&bands, "torque_low_nm"),
+        f64s(&bands, "torque_high_nm"),
+    );
+    let nominal: std::collections::HashMap<String, f64> = (0..curves.height())
+        .map(|i| (key(i, &ckeys, &cl, &cp), mean[i]))
+        .collect();
+    for i in 0..bands.height() {
+        let m = nominal[&key(i, &bkeys, &bl, &bp)];
+        let tol = 1e-9 * m.abs().max(1.0);
+        assert!(
+            (low[i] - m).abs() < tol && (high[i] - m).abs() < tol,
+            "{m} vs [{}, {}]",
+            low[i],
+            high[i]
+        );
+    }
+    let cmp = read(&out, "comparison");
+    let unc = read(&out, "uncertainty_comparison");
+    assert_eq!(cmp.height(), unc.height());
+    let (d, lo, hi) = (
+        f64s(&cmp, "peak_difference_nm"),
+        f64s(&unc, "peak_difference_low_nm"),
+        f64s(&unc, "peak_difference_high_nm"),
+    );
+    for i in 0..cmp.height() {
+        assert!(
+            (lo[i] - d[i]).abs() < 1e-9 && (hi[i] - d[i]).abs() < 1e-9,
+            "{} vs [{}, {}]",
+            d[i],
+            lo[i],
+            hi[i]
+        );
+    }
+}
+
+/// With the protocol's spread the bands have width and hold the nominal curve, and every draw of a subject is
+/// shared by its trials: the difference's interval is narrower than either curve's band.
+#[test]
+fn bands_hold_the_nominal_curve_and_paired_differences_are_tighter() {
+    let out = bundled_run();
+    let curves = read(out, "curves");
+    let bands = read(out, "uncertainty");
+    let (mean, low, high) = (
+        f64s(&curves, "torque_mean_nm"),
+        f64s(&bands, "torque_low_nm"),
+        f64s(&bands, "torque_high_nm"),
+    );
+    // Both tables follow plan order, then the point.
+    assert_eq!(curves.height(), bands.height());
+    let mut widest = 0.0f64;
+    for i in 0..bands.height() {
+        assert!(
+            low[i] <= mean[i] + 1e-9 && mean[i] <= high[i] + 1e-9,
+            "row {i}: {} not in [{}, {}]",
+            mean[i],
+            low[i],
+            high[i]
+        );
+        widest = widest.max(high[i] - low[i]);
+    }
+    assert!(
+        widest > 0.1,
+        "a 10 % mass spread moves torques by more than 0.1 N·m: {widest}"
+    );
+    let unc = read(out, "uncertainty_comparison");
+    let (lo, hi) = (
+        f64s(&unc, "peak_difference_low_nm"),
+        f64s(&unc, "peak_difference_high_nm"),
+    );
+    for i in 0..unc.height() {
+        assert!(hi[i] - lo[i] < widest, "{} wide", hi[i] - lo[i]);
+    }
+    assert_eq!(
+        f64s(&unc, "draws").iter().filter(|&&d| d == 200.0).count(),
+        unc.height()
+    );
+}
+
+/// The cohort example end to end: 20 subjects, so the across-subject test runs; its field at a point is the
+/// paired t of the subjects' mean curves there, computed here from the curves table.
+#[test]
+fn the_cohort_example_runs_the_across_subject_test_and_reports_it() {
+    let out = tempfile::tempdir().expect("tempdir").keep().join("out");
+    run_into(
+        &armbench_e2e::root().join("protocols/examples/cohort.yaml"),
+        &out,
+    );
+    for f in [
+        "report.pdf",
+        "figures/fig-spm-across.svg",
+        "figures/fig-uncertainty.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let tests = read(&out, "spm");
+    let (design, n, df, t_star) = (
+        strs(&tests, "design"),
+        f64s(&tests, "n_device"),
+        f64s(&tests, "df"),
+        f64s(&tests, "t_critical"),
+    );
+    let across: Vec<usize> = (0..tests.height())
+        .filter(|&i| design[i] == "across_subjects")
+        .collect();
+    assert_eq!(across.len(), 6, "3 exercises × 2 loads");
+    for &i in &across {
+        assert_eq!((n[i], df[i]), (20.0, 19.0));
+        // Above the single t test's 2.093 (ν = 19, two-tailed 5 %), below a field of 100 resels' ~5.
+        assert!(t_star[i] > 2.093 && t_star[i] < 5.0, "{}", t_star[i]);
+    }
+    let curves = read(&out, "curves");
+    let (subject, exercise, device) = (
+        strs(&curves, "subject"),
+        strs(&curves, "exercise"),
+        strs(&curves, "device"),
+    );
+    let (load, percent, mean) = (
+        f64s(&curves, "load_kg"),
+        f64s(&curves, "percent"),
+        f64s(&curves, "torque_mean_nm"),
+    );
+    let value = |s: &str, d: &str, p: f64| {
+        (0..curves.height())
+            .find(|&i| {
+                subject[i] == s
+                    && exercise[i] == "curl"
+                    && device[i] == d
+                    && load[i] == 3.0
+                    && percent[i] == p
+            })
+            .map(|i| mean[i])
+            .expect("curve point")
+    };
+    let ids: Vec<String> = (1..=20).map(|k| format!("s{k:02}")).collect();
+    let d: Vec<f64> = ids
+        .iter()
+        .map(|s| value(s, "exoskeleton", 50.0) - value(s, "dumbbell", 50.0))
+        .collect();
+    let m = d.iter().sum::<f64>() / 20.0;
+    let sd = (d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / 19.0).sqrt();
+    let expected = m / (sd / 20f64.sqrt());
+    let field = read(&out, "spm_field");
+    let (fd, fe, fl, point, t) = (
+        strs(&field, "design"),
+        strs(&field, "exercise"),
+        f64s(&field, "load_kg"),
+        f64s(&field, "point"),
+        f64s(&field, "t"),
+    );
+    let got = (0..field.height())
+        .find(|&i| {
+            fd[i] == "across_subjects" && fe[i] == "curl" && fl[i] == 3.0 && point[i] == 50.0
+        })
+        .map(|i| t[i])
+        .expect("field row");
+    assert!(
+        (got - expected).abs() < 1e-9 * expected.abs(),
+        "{got} vs {expected}"
+    );
+    // The jerky lateral raise of s03 is flagged, valid, for its inertial share.
+    let o = read(&out, "overload");
+    let (os, oe, od, rule) = (
+        strs(&o, "subject"),
+        strs(&o, "exercise"),
+        strs(&o, "device"),
+        strs(&o, "rule"),
+    );
+    let (ol, rep) = (f64s(&o, "load_kg"), f64s(&o, "rep"));
+    let (flagged, valid) = (bools(&o, "flagged"), bools(&o, "valid"));
+    let jerky = (0..o.height())
+        .find(|&i| {
+            os[i] == "s03"
+                && oe[i] == "lateral-raise"
+                && od[i] == "dumbbell"
+                && ol[i] == 3.0
+                && rep[i] == 2.0
+                && rule[i] == "inertial_share"
+        })
+        .expect("the jerky rep's check");
+    assert!(flagged[jerky] && valid[jerky]);
+}
