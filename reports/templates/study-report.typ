@@ -237,7 +237,7 @@ The segment masses, centre-of-mass ratios and radii of gyration are regression e
   let o = data.overload
   [
 = Overload check
-Every detected rep, valid or not, is checked against the protocol's limits: #o.rules.join("; "). #o.reps_checked reps were checked. A rep too fast to count is still a rep the joint had to bear, so invalid reps are checked too.
+Every detected rep of a subject the limits cover, valid or not, is checked against them: #o.rules.join("; "). #o.reps_checked reps were checked. A rep too fast to count is still a rep the joint had to bear, so invalid reps are checked too; one with missing samples is measured on the samples it has.
 
 #if o.flagged.len() > 0 [
 #figure(
@@ -247,7 +247,7 @@ Every detected rep, valid or not, is checked against the protocol's limits: #o.r
     table.header[Trial][Rep][Status][Measure][Value][Limit][Basis],
     ..o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, [#num(f.value, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], [#num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], text(size: 7pt, f.basis))).flatten(),
   ),
-  caption: [Reps that pass a limit#if o.flagged_total > o.flagged.len() [ (the first #o.flagged.len() of #o.flagged_total; all are in `tables/overload.csv`)]. Status: whether the rep was among those analysed.],
+  caption: [Reps that pass a limit, one line per limit passed#if o.flagged_total > o.flagged.len() [ (the first #o.flagged.len() of #o.flagged_total; all are in `tables/overload.csv`)]. Status: whether the rep was among those analysed.],
 )
 ] else [No rep passes a limit.]
 

@@ -267,47 +267,82 @@ fn no_spread_closes_the_bands_on_the_nominal_curves() {
     }
 }
 
-/// With the protocol's spread the bands have width and hold the nominal curve, and every draw of a subject is
-/// shared by its trials: the difference's interval is narrower than either curve's band.
+/// With the protocol's spread the bands have width and hold the nominal curve. A subject's draws are shared
+/// by its trials, so the interval of a peak difference is narrower than the band of either trial's curve:
+/// with independent draws it would be wider than both.
 #[test]
 fn bands_hold_the_nominal_curve_and_paired_differences_are_tighter() {
     let out = bundled_run();
+    let key = |df: &DataFrame, i: usize, cols: &[Vec<String>], load: &[f64]| {
+        let _ = df;
+        format!("{}/{}/{}/{}", cols[0][i], cols[1][i], cols[2][i], load[i])
+    };
+    let keys = |df: &DataFrame| -> Vec<Vec<String>> {
+        ["subject", "exercise", "device"]
+            .iter()
+            .map(|c| strs(df, c))
+            .collect()
+    };
     let curves = read(out, "curves");
     let bands = read(out, "uncertainty");
-    let (mean, low, high) = (
+    let (ck, cl, cp, mean) = (
+        keys(&curves),
+        f64s(&curves, "load_kg"),
+        f64s(&curves, "percent"),
         f64s(&curves, "torque_mean_nm"),
+    );
+    let nominal: std::collections::HashMap<String, f64> = (0..curves.height())
+        .map(|i| {
+            (
+                format!("{}/{:.4}", key(&curves, i, &ck, &cl), cp[i]),
+                mean[i],
+            )
+        })
+        .collect();
+    let (bk, bl, bp) = (
+        keys(&bands),
+        f64s(&bands, "load_kg"),
+        f64s(&bands, "percent"),
+    );
+    let (low, high) = (
         f64s(&bands, "torque_low_nm"),
         f64s(&bands, "torque_high_nm"),
     );
-    // Both tables follow plan order, then the point.
-    assert_eq!(curves.height(), bands.height());
-    let mut widest = 0.0f64;
+    let mut widest: std::collections::HashMap<String, f64> = Default::default();
     for i in 0..bands.height() {
+        let trial = key(&bands, i, &bk, &bl);
+        let m = nominal[&format!("{trial}/{:.4}", bp[i])];
         assert!(
-            low[i] <= mean[i] + 1e-9 && mean[i] <= high[i] + 1e-9,
-            "row {i}: {} not in [{}, {}]",
-            mean[i],
+            low[i] <= m + 1e-9 && m <= high[i] + 1e-9,
+            "{trial}: {m} not in [{}, {}]",
             low[i],
             high[i]
         );
-        widest = widest.max(high[i] - low[i]);
+        let w = widest.entry(trial).or_insert(0.0);
+        *w = w.max(high[i] - low[i]);
     }
-    assert!(
-        widest > 0.1,
-        "a 10 % mass spread moves torques by more than 0.1 N·m: {widest}"
-    );
     let unc = read(out, "uncertainty_comparison");
+    let (uk, ul, reference) = (keys(&unc), f64s(&unc, "load_kg"), strs(&unc, "reference"));
     let (lo, hi) = (
         f64s(&unc, "peak_difference_low_nm"),
         f64s(&unc, "peak_difference_high_nm"),
     );
+    assert_eq!(unc.height(), 12);
     for i in 0..unc.height() {
-        assert!(hi[i] - lo[i] < widest, "{} wide", hi[i] - lo[i]);
+        let device = key(&unc, i, &uk, &ul);
+        let with_reference = format!("{}/{}/{}/{}", uk[0][i], uk[1][i], reference[i], ul[i]);
+        let narrowest_band = widest[&device].min(widest[&with_reference]);
+        assert!(
+            narrowest_band > 0.1,
+            "{device}: a 10 % mass spread moves torques by more than 0.1 N·m"
+        );
+        assert!(
+            hi[i] - lo[i] < narrowest_band,
+            "{device}: {} wide against a band of {narrowest_band}",
+            hi[i] - lo[i]
+        );
     }
-    assert_eq!(
-        f64s(&unc, "draws").iter().filter(|&&d| d == 200.0).count(),
-        unc.height()
-    );
+    assert!(f64s(&unc, "draws").iter().all(|&d| d == 200.0));
 }
 
 /// The cohort example end to end: 20 subjects, so the across-subject test runs; its field at a point is the

@@ -237,7 +237,105 @@ fn stages(c: &mut Criterion) {
                 .expect("torques")
         })
     });
+    // The Monte Carlo step on the first three reps' samples, as a run with `statistics.uncertainty` does it.
     let target = exercise.range_deg.map(f64::to_radians);
+    // Reps as a run uses them: every sample complete (the capture's long gaps are left unfilled here).
+    let windows: Vec<(usize, usize)> = armbench_core::reps::segment(&u, target)
+        .iter()
+        .map(|w| (w.onset, w.offset))
+        .filter(|&(a, b)| {
+            kinematics
+                .columns
+                .iter()
+                .all(|(_, v)| v[a..=b].iter().all(|x| x.is_finite()))
+        })
+        .take(3)
+        .collect();
+    let mut used = Table::new();
+    for (name, values) in &kinematics.columns {
+        used.push(
+            name.clone(),
+            windows
+                .iter()
+                .flat_map(|&(a, b)| values[a..=b].iter().copied())
+                .collect(),
+        );
+    }
+    let uncertainty = armbench_core::analysis::Uncertainty {
+        draws: 200,
+        seed: 1,
+        interval: 0.95,
+        cv: armbench_core::analysis::settings::Cv {
+            mass: 0.1,
+            com_ratio: 0.05,
+            gyration_ratio: 0.05,
+        },
+    };
+    let split = |column: &[f64]| -> Vec<Vec<f64>> {
+        let mut at = 0;
+        windows
+            .iter()
+            .map(|&(a, b)| {
+                let part = column[at..at + b - a + 1].to_vec();
+                at += b - a + 1;
+                part
+            })
+            .collect()
+    };
+    let mut draw_model = model_plugin.instantiate(&device.config).expect("model");
+    let mut call = |p: &armbench_plugin_api::SubjectParams| {
+        let request = TorqueRequest {
+            subject: p.clone(),
+            ..torque_request.clone()
+        };
+        let t = draw_model.call(&request, &used)?;
+        Ok::<_, armbench_plugin_api::host::HostError>(
+            armbench_core::analysis::uncertainty::RepTorques {
+                torque: split(t.get("tau_shoulder").unwrap_or_default()),
+                inertial: split(t.get("tau_shoulder_inertial").unwrap_or_default()),
+            },
+        )
+    };
+    let probe = armbench_core::analysis::uncertainty::propagate(
+        &torque_request.subject,
+        &uncertainty,
+        101,
+        &mut call,
+    )
+    .expect("draws");
+    assert!(
+        probe.affine,
+        "the free-weight model is affine in the segment parameters"
+    );
+    g.bench_function(
+        "uncertainty: 200 draws, affine shortcut (8 model calls)",
+        |b| {
+            b.iter(|| {
+                armbench_core::analysis::uncertainty::propagate(
+                    &torque_request.subject,
+                    &uncertainty,
+                    101,
+                    &mut call,
+                )
+                .expect("draws")
+            })
+        },
+    );
+    g.bench_function(
+        "uncertainty: 200 model calls (what the shortcut saves)",
+        |b| {
+            b.iter(|| {
+                for k in 0..200 {
+                    let p = armbench_core::analysis::uncertainty::draw_subject(
+                        &torque_request.subject,
+                        &uncertainty,
+                        k,
+                    );
+                    black_box(call(&p).expect("torques"));
+                }
+            })
+        },
+    );
     g.bench_function("rep segmentation and validity", |b| {
         b.iter(|| {
             let windows = armbench_core::reps::segment(black_box(&u), target);

@@ -138,6 +138,9 @@ validity: {{ min_range_fraction: 0.8, lift_s: [0.6, 1.6], lower_s: [0.6, 1.6], m
 processing: {{ filter: {{ order: 4, cutoff_hz: 4 }}, normalise_points: 101, gravity: 9.81 }}
 capture: {{ rate_hz: 100, markers: [C7, CLAV, RSHO, RLEL, RMEL, RMWR, RLWR, RFIN] }}
 {source}
+# The within-subject SPM keeps each used rep's curve and runs a test per subject: not what a throughput
+# benchmark of the tables measures.
+statistics: {{ spm: {{ within_subject: false }} }}
 report: {{ pdf: false, samples_table: false }}
 "#,
             device = device_file.display(),

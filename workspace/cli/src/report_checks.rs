@@ -81,15 +81,25 @@ pub fn uncertainty(
                 .reduce(f64::max)
         })
         .fold(0.0f64, f64::max);
-    findings.push(format!(
-        "Each curve alone is uncertain by up to {widest_band:.2} N·m (the widest band of any trial), but a draw changes the arm of both trials of a comparison alike, so most of that cancels in their difference."
-    ));
+    let widest_difference = rows
+        .iter()
+        .map(|r| r.peak[2] - r.peak[1])
+        .fold(0.0f64, f64::max);
+    if n > 0 {
+        findings.push(format!(
+            "Each curve alone is uncertain by up to {widest_band:.2} N·m (the widest band of any trial and point); the widest interval of a peak difference is {widest_difference:.2} N·m, because a draw changes the arm of both trials of a comparison alike."
+        ));
+    } else {
+        findings.push(
+            "No comparison had used reps with both devices, so no difference was drawn.".into(),
+        );
+    }
     if let Some(widest) = rows
         .iter()
         .max_by(|a, b| (a.peak[2] - a.peak[1]).total_cmp(&(b.peak[2] - b.peak[1])))
     {
         findings.push(format!(
-            "The widest interval of a peak difference is {:.2} N·m ({}, {}, {}, {} kg): the segment parameters alone leave that much of the comparison open.",
+            "That widest interval ({:.2} N·m) is {}, {}, {}, {} kg's: the segment parameters alone leave that much of the comparison open.",
             widest.peak[2] - widest.peak[1],
             widest.subject,
             widest.exercise.to_lowercase(),
@@ -131,8 +141,8 @@ pub fn uncertainty(
                         percent: c.percent.clone(),
                         mean: c.torque_mean.clone(),
                         sd: Vec::new(),
-                        colour: di.min(1),
-                        style: di.min(1),
+                        colour: di,
+                        style: di,
                         band: Some(Band {
                             low: c.band_low.clone(),
                             high: c.band_high.clone(),
@@ -173,6 +183,13 @@ pub fn uncertainty(
             )
         } else {
             String::new()
+        };
+        let who = if sessions.len() > 1 {
+            format!(
+                "{who} Session {session} only; the others' bands are in tables/uncertainty.csv."
+            )
+        } else {
+            who
         };
         figures.push((
             "fig-uncertainty".to_string(),
@@ -225,7 +242,9 @@ pub fn uncertainty(
             cv_gyration_pct: 100.0 * u.cv.gyration_ratio,
             method: {
                 let (trials, affine) = tables.draw_trials;
-                if affine == trials {
+                if trials == 0 {
+                    "No trial had used reps, so no draws were made.".to_string()
+                } else if affine == trials {
                     format!(
                         "In all {trials} trials the model's torques were affine in the segments' masses, first moments and moments of inertia (checked on each trial's first draw against a full model call, to 1e-9), so each trial's draws come from eight model calls: the nominal arm, each of the six parameters moved, and the check."
                     )
@@ -365,6 +384,9 @@ pub fn overload(study: &Study, tables: &StudyTables) -> Option<OverloadSection> 
             continue;
         };
         let (mine, theirs) = (sum / *n as f64, rsum / *rn as f64);
+        if theirs == 0.0 {
+            continue;
+        }
         let entry = by_measure.entry((measure.clone(), *d)).or_default();
         entry.1 += 1;
         if mine < theirs {
@@ -373,8 +395,7 @@ pub fn overload(study: &Study, tables: &StudyTables) -> Option<OverloadSection> 
         entry.2.push(100.0 * (mine - theirs) / theirs.abs());
     }
     for ((measure, d), (lower, total, mut change)) in by_measure {
-        change.sort_by(f64::total_cmp);
-        let median = change[change.len() / 2];
+        let (median, _) = armbench_core::analysis::uncertainty::central_interval(&mut change, 0.0);
         findings.push(format!(
             "{}: the {} is lower than the {} in {lower} of {total} conditions (median change {median:+.1} %).",
             capitalise(&measure),

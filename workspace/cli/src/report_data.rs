@@ -95,6 +95,7 @@ fn torque_figures(
         // A column per subject, or for a cohort one column of all subjects: mean ± SD across the subjects'
         // mean curves (a column each would be unreadable).
         let cohort = study.subjects.len() > crate::report_spm::FEW_SUBJECTS;
+        let mut averaged = (usize::MAX, 0usize);
         let groups: Vec<Vec<&armbench_core::plan::Subject>> = if cohort {
             vec![study.subjects.iter().collect()]
         } else {
@@ -124,6 +125,7 @@ fn torque_figures(
                     let Some(first) = curves.first() else {
                         continue;
                     };
+                    averaged = (averaged.0.min(curves.len()), averaged.1.max(curves.len()));
                     let when = if session.is_empty() {
                         String::new()
                     } else {
@@ -203,7 +205,12 @@ fn torque_figures(
                 "{}: {joint} torque over the repetition (top) and its inertial part (bottom), {}{styles} (the paper's Fig. 6).",
                 exercise.name,
                 if cohort {
-                    format!("mean ± SD across the {} subjects' mean curves of their used reps", study.subjects.len())
+                    let n = if averaged.0 == averaged.1 {
+                        averaged.1.to_string()
+                    } else {
+                        format!("{}–{}", averaged.0, averaged.1)
+                    };
+                    format!("mean ± SD across the subjects' mean curves of their used reps (n = {n} subjects)")
                 } else {
                     "mean ± SD of the used reps".into()
                 }

@@ -51,6 +51,9 @@ fn entry(study: &Study, t: &SpmTest) -> SpmEntry {
 
 fn panel(study: &Study, t: &SpmTest, with_subject: bool) -> SpmPanel {
     let mut title = format!("{}, {} kg", exercise_name(study, &t.exercise), t.load_kg);
+    if !t.session.is_empty() {
+        title = format!("{title}, {}", t.session);
+    }
     if with_subject {
         title = format!("{}: {title}", t.subject);
     }
@@ -107,7 +110,8 @@ fn clusters_in_words(e: &SpmEntry) -> String {
         .join("; ")
 }
 
-/// Per exercise, device and load, in first-seen order: how many entries, and how many pass each of two tests.
+/// Per exercise, device and load, in first-seen order: of the entries, how many were tested (`of`) and how
+/// many of those found a cluster (`first`). Each item is (entry, tested, with a cluster).
 pub fn counts<'e>(entries: impl Iterator<Item = (&'e SpmEntry, bool, bool)>) -> Vec<CountEntry> {
     let mut out: Vec<CountEntry> = Vec::new();
     for (e, first, second) in entries {
@@ -127,8 +131,9 @@ pub fn counts<'e>(entries: impl Iterator<Item = (&'e SpmEntry, bool, bool)>) -> 
                 out.len() - 1
             }
         };
-        out[at].of += usize::from(first);
-        out[at].first += usize::from(second);
+        let (tested, differs) = (first, second);
+        out[at].of += usize::from(tested);
+        out[at].first += usize::from(differs);
     }
     out
 }
@@ -190,22 +195,43 @@ pub fn section(study: &Study, tables: &StudyTables) -> Result<(SpmSection, Vec<F
                 caption: format!(
                     "Across subjects: paired SPM{{t}} of each subject's mean driven-joint torque curve, device − {}, n = {} subjects. Black: t; red: the critical threshold ±t* at α = {} (two-tailed, random field theory); shaded: supra-threshold clusters.",
                     reference.name.to_lowercase(),
-                    across.first().map_or(0, |t| t.n_device),
+                    across
+                        .iter()
+                        .filter(|t| t.result.is_ok())
+                        .map(|t| t.n_device)
+                        .max()
+                        .unwrap_or(0),
                     section.alpha
                 ),
             },
         ));
     }
-    if ran == 0 && !across.is_empty() {
+    // One sentence when every test lacked subjects; otherwise a sentence per test, with its own reason.
+    let too_few = across.iter().all(|t| t.n_device < section.min_subjects);
+    if ran == 0 && !across.is_empty() && too_few {
         section.findings.push(format!(
-            "The across-subject test needs at least {} subjects with both curves (statistics.spm.min_subjects); this study has {}, so it was not run. The within-subject tests below describe each subject alone.",
+            "The across-subject test needs at least {} subjects with both curves (statistics.spm.min_subjects); this study has {}, so it was not run.{}",
             section.min_subjects,
-            across.iter().map(|t| t.n_device).max().unwrap_or(0)
+            across.iter().map(|t| t.n_device).max().unwrap_or(0),
+            if within.iter().any(|t| t.result.is_ok()) {
+                " The within-subject tests describe each subject alone."
+            } else {
+                ""
+            }
         ));
     }
-    for (t, e) in across.iter().zip(&section.across).filter(|_| ran > 0) {
+    for (t, e) in across
+        .iter()
+        .zip(&section.across)
+        .filter(|_| ran > 0 || !too_few)
+    {
+        let when = if t.session.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", t.session)
+        };
         let what = format!(
-            "{} at {} kg, {} against the {}",
+            "{} at {} kg{when}, {} against the {}",
             e.exercise.to_lowercase(),
             t.load_kg,
             e.device.to_lowercase(),

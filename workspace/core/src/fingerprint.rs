@@ -136,7 +136,10 @@ pub fn trial_protocol(study: &Study, index: usize) -> Value {
         "repetitions": { "performed": study.performed, "analysed": study.analysed },
         "processing": processing(study),
         "capture": capture(study),
-        "uncertainty": study.statistics.uncertainty,
+        // The interval is applied to the draws afterwards; the draws themselves depend on these only.
+        "uncertainty": study.statistics.uncertainty.as_ref().map(|u| json!({
+            "draws": u.draws, "seed": u.seed, "cv": u.cv,
+        })),
     })
 }
 

@@ -10,7 +10,9 @@
 //!
 //!   λ̂(q) = Σᵢ (∂eᵢ/∂q)² / (n − 1),
 //!
-//! and take FWHM = √(4 ln 2) / mean_q √λ̂(q), in node units.
+//! and take FWHM = √(4 ln 2) / mean_q √λ̂(q), in node units. The divisor cancels in λ̂ (it is Σ(∂r)²/Σr² but
+//! for the gradient of s itself), so the same estimate serves the two-sample design, whose residuals (each
+//! curve less its own set's mean) have n − 2 degrees of freedom.
 //!
 //! Why the square root is averaged, not λ̂: at a node the residual vector r lies in the (n−1)-dimensional space
 //! orthogonal to (1, …, 1) and its derivative r′ is independent of it, so Σ(∂e)² / (n − 1) = |r′⊥|² / |r|² with

@@ -137,7 +137,7 @@ mod tests {
     }
 
     /// Residuals ±δ that never change along the field: perfectly smooth, one resel, so t* is the ordinary
-    /// two-sample t test's critical value, and t = c / (s √(2/3)) with s² = 6δ²/4 (three curves a set).
+    /// two-sample t test's critical value, and t = c / (s √(2/3)) with s = δ (three curves a set).
     #[test]
     fn perfectly_smooth_sets_are_one_t_test() -> Result<(), SpmError> {
         let (delta, c) = (0.5, 1.5);

@@ -70,7 +70,8 @@ pub fn check(study: &Study, outcome: &TrialOutcome) -> Vec<Check> {
                 limit: rule.limit,
                 unit,
                 basis: rule.basis.clone(),
-                // NaN (a rep whose peak fell in a gap) is not a pass: it is reported unflagged with its value.
+                // A rep with missing samples (an invalid one) is measured on the samples it has; NaN, a rep
+                // with none, is reported with its value and not flagged.
                 flagged: value > rule.limit,
             });
         }

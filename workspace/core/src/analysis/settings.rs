@@ -166,7 +166,9 @@ fn joint_value(j: &Option<RawJoints>, joint: Joint) -> Option<f64> {
     .map(|v| v.get())
 }
 
-/// Resolves `overload` for every subject: a subject's own value of a rule replaces the study's.
+/// Resolves `overload` for every subject: a subject's own value of a rule replaces the study's for that rule
+/// and joint. `peak_torque_nm` and `peak_torque_pct_strength` are separate rules: a subject's own absolute limit
+/// leaves the study's limit in % of strength in force, and a rep is flagged by each it passes.
 pub(crate) fn overload(
     c: &mut Checker,
     raw: &RawOverload,

@@ -216,7 +216,7 @@ pub fn propagate<E>(
             && predicted
                 .iter()
                 .zip(&full)
-                .all(|(p, f)| (p - f).abs() <= 1e-9 * size)
+                .all(|(p, f)| (p - f).abs() <= 1e-9 * size || (p.is_nan() && f.is_nan()))
     });
     out.affine = linear.is_some();
     for k in 0..u.draws {
@@ -245,10 +245,16 @@ fn sensitivities<E>(
     let at = flatten(nominal);
     let mut slopes = Vec::with_capacity(6);
     for j in 0..6 {
-        let mut pi = pi0;
-        let step = 0.1 * pi0[j];
-        pi[j] += step;
-        let Some(moved) = from_linear(base, &pi).filter(|_| step > 0.0) else {
+        // Up by 10 %, or down where up would not be a segment (a centre of mass near its end).
+        let moved = [0.1, -0.1].into_iter().find_map(|f| {
+            let mut pi = pi0;
+            let step = f * pi0[j];
+            pi[j] += step;
+            from_linear(base, &pi)
+                .filter(|_| step != 0.0)
+                .map(|p| (p, step))
+        });
+        let Some((moved, step)) = moved else {
             return Ok(None);
         };
         let there = flatten(&model(&moved)?);

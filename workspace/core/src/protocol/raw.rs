@@ -309,8 +309,8 @@ pub struct RawReport {
     /// Dumbbell masses whose inertia the inertia comparison (Fig. 7) shows, kg.
     #[serde(default = "defaults::inertia_loads_kg")]
     pub inertia_loads_kg: Vec<Positive>,
-    /// Write the PDF report and its figures. `false` writes the tables and the manifest only: for a study too
-    /// large to read as a report (a figure column per subject), or a run that only feeds other tools.
+    /// Write the PDF report and its figures. `false` writes the tables and the manifest only: for a study of
+    /// thousands of trials, whose report would be pages of per-trial tables, or a run that only feeds other tools.
     #[serde(default = "defaults::yes")]
     pub pdf: bool,
     /// Write the `samples` table: every sample of every detected rep, about 0.4 MB of CSV per trial. It is

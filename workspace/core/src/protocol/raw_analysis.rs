@@ -15,7 +15,8 @@ pub struct RawStatistics {
     #[serde(default)]
     pub spm: RawSpm,
     /// Monte Carlo propagation of the segment parameters' spread through the inverse dynamics. Left out, no
-    /// uncertainty is computed.
+    /// uncertainty is computed. Each trial keeps its draws' mean curves until the end of the run (draws ×
+    /// points values: 160 kB a trial at 200 × 101), and so does its cache entry.
     #[serde(default)]
     pub uncertainty: Option<RawUncertainty>,
 }
@@ -122,7 +123,8 @@ pub struct RawLimits {
 pub struct RawOverload {
     #[serde(default)]
     pub limits: RawLimits,
-    /// By subject id: these subjects' own limits, each replacing the study's for that rule and joint.
+    /// By subject id: these subjects' own limits, each replacing the study's for that rule and joint
+    /// (`peak_torque_nm` and `peak_torque_pct_strength` are separate rules).
     #[serde(default)]
     pub subjects: BTreeMap<String, RawLimits>,
 }

@@ -247,7 +247,11 @@ pub fn spm(study: &Study, tests: &[SpmTest]) -> PolarsResult<[DataFrame; 3]> {
                     c_start.push(percent_of(c.start));
                     c_end.push(percent_of(c.end));
                     c_extent.push(c.extent_percent);
-                    c_peak.push(c.peak);
+                    // Signed, like the field: a cluster below −t* peaks at a negative t.
+                    c_peak.push(match c.sign {
+                        armbench_stats::Sign::Positive => c.peak,
+                        armbench_stats::Sign::Negative => -c.peak,
+                    });
                     c_p.push(c.p);
                 }
                 for (q, (&tv, &m)) in r.t.iter().zip(&r.mean_difference).enumerate() {
