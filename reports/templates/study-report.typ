@@ -31,7 +31,9 @@
 #set page(
   paper: "a4",
   margin: (x: 2cm, top: 2.2cm, bottom: 2cm),
-  numbering: "1 / 1",
+  // "1 / N" would need the final page count, and with it a second layout of the whole document: a third of
+  // the render's time.
+  numbering: "1",
   header: context {
     if counter(page).get().first() > 1 {
       set text(8pt, fill: luma(90))

@@ -25,11 +25,6 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::stdout::write(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
-/// Typst and polars allocate small objects by the million; the system allocator was a tenth of a run's
-/// CPU time (BENCHMARKS.md).
-#[global_allocator]
-static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 mod commands;
 mod date;
 mod design_output;

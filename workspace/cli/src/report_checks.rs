@@ -141,8 +141,10 @@ pub fn uncertainty(
                         percent: c.percent.clone(),
                         mean: c.torque_mean.clone(),
                         sd: Vec::new(),
+                        // Colour tells the devices apart; a dashed line would be drawn dash by dash, each
+                        // an element Typst converts, for a figure of a dozen panels.
                         colour: di,
-                        style: di,
+                        style: 0,
                         band: Some(Band {
                             low: c.band_low.clone(),
                             high: c.band_high.clone(),

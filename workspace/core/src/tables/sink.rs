@@ -202,29 +202,40 @@ impl<'a> Sink<'a> {
             overload: std::mem::take(&mut self.checks),
         };
         tables.comparison = comparison_table(study, &summary, &tables.curves)?;
-        write_whole(&self.dir, "reps", &mut reps)?;
-        write_whole(&self.dir, "summary", &mut summary)?;
-        write_whole(&self.dir, "comparison", &mut tables.comparison)?;
         tables.spm = crate::analysis::spm::tests(study, &tables.curves);
-        let [mut tests, mut clusters, mut field] = analysis::spm(study, &tables.spm)?;
-        write_whole(&self.dir, "spm", &mut tests)?;
-        write_whole(&self.dir, "spm_clusters", &mut clusters)?;
-        write_whole(&self.dir, "spm_field", &mut field)?;
+        let [tests, clusters, field] = analysis::spm(study, &tables.spm)?;
+        let mut whole: Vec<(&str, DataFrame)> = vec![
+            ("spm", tests),
+            ("spm_clusters", clusters),
+            ("spm_field", field),
+        ];
         if let Some(u) = &study.statistics.uncertainty {
-            let mut bands = analysis::bands(study, &mut tables.curves, &self.draws, u.interval)?;
-            let (mut compared, rows) =
+            let bands = analysis::bands(study, &mut tables.curves, &self.draws, u.interval)?;
+            let (compared, rows) =
                 analysis::uncertainty_comparison(study, &tables.curves, &self.draws, u.interval)?;
-            write_whole(&self.dir, "uncertainty", &mut bands)?;
-            write_whole(&self.dir, "uncertainty_comparison", &mut compared)?;
+            whole.push(("uncertainty", bands));
+            whole.push(("uncertainty_comparison", compared));
             tables.uncertainty = rows;
         }
         if study.overload.is_some() {
-            write_whole(
-                &self.dir,
-                "overload",
-                &mut analysis::overload(study, &tables.overload)?,
-            )?;
+            whole.push(("overload", analysis::overload(study, &tables.overload)?));
         }
+        // Each table is a file pair of its own, and encoding them is most of this step: in parallel.
+        let dir = &self.dir;
+        let (kept, rest) = rayon::join(
+            || -> PolarsResult<()> {
+                write_whole(dir, "reps", &mut reps)?;
+                write_whole(dir, "summary", &mut summary)?;
+                write_whole(dir, "comparison", &mut tables.comparison)
+            },
+            || {
+                use rayon::prelude::*;
+                whole
+                    .par_iter_mut()
+                    .try_for_each(|(name, df)| write_whole(dir, name, df))
+            },
+        );
+        kept.and(rest)?;
         tables.reps = reps;
         tables.summary = summary;
         Ok(tables)
