@@ -57,7 +57,8 @@ fn mean_and_sd_across(rows: &[&Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
         .unzip()
 }
 
-/// Fig. 6: one figure per exercise; the total torque above and its inertial part below, a column per subject,
+/// Fig. 6: one figure per exercise; the total torque above and its inertial part below, a column per subject (or
+/// one across them all above four subjects),
 /// colour per load and a line style per device, the reference solid.
 fn torque_figures(
     study: &Study,
