@@ -7,7 +7,7 @@ use armbench_core::plan::Study;
 use armbench_core::tables::{Condition, StudyTables};
 use armbench_report::*;
 
-use crate::report_design::{device_name, exercise_name};
+use crate::report_design::exercise_name;
 
 type Figure = (String, String, FigureEntry);
 
@@ -46,7 +46,8 @@ pub fn uncertainty(
         .map(|r| UncertaintyEntry {
             subject: r.subject.clone(),
             exercise: exercise_name(study, &r.exercise),
-            device: device_name(study, &r.device),
+            // The id, as the comparison table has it: the table has nine columns to fit.
+            device: r.device.clone(),
             load_kg: r.load_kg,
             peak: r.peak_difference,
             peak_survives: r.peak_survives(),
@@ -99,7 +100,7 @@ pub fn uncertainty(
         .max_by(|a, b| (a.peak[2] - a.peak[1]).total_cmp(&(b.peak[2] - b.peak[1])))
     {
         findings.push(format!(
-            "That widest interval ({:.2} N·m) is {}, {}, {}, {} kg's: the segment parameters alone leave that much of the comparison open.",
+            "The widest ({:.2} N·m) is that of {}'s {} with the {} at {} kg: the segment parameters alone leave that much of the comparison open.",
             widest.peak[2] - widest.peak[1],
             widest.subject,
             widest.exercise.to_lowercase(),
