@@ -203,10 +203,17 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
                 .y_label_area_size(58)
                 .build_cartesian_2d(0f64..100f64, y0..y1)
                 .map_err(err)?;
+            // Axis titles on the outer panels only, and one legend a row: every text is an element Typst shapes
+            // and converts, and a grid repeats them panel by panel.
+            let (first_column, last_row) = (i % columns == 0, i / columns == rows - 1);
             chart
                 .configure_mesh()
-                .x_desc("Repetition (%)")
-                .y_desc(&panel.y_label)
+                .x_desc(if last_row { "Repetition (%)" } else { "" })
+                .y_desc(if first_column {
+                    panel.y_label.as_str()
+                } else {
+                    ""
+                })
                 .label_style((FONT, 15))
                 .axis_desc_style((FONT, 17))
                 .light_line_style(RGBColor(235, 235, 235))
@@ -220,14 +227,16 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
             for s in &panel.series {
                 draw_series(&mut chart, s)?;
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperMiddle)
-                .label_font((FONT, 14))
-                .background_style(WHITE.mix(0.85))
-                .border_style(RGBColor(190, 190, 190))
-                .draw()
-                .map_err(err)?;
+            if first_column {
+                chart
+                    .configure_series_labels()
+                    .position(SeriesLabelPosition::UpperMiddle)
+                    .label_font((FONT, 14))
+                    .background_style(WHITE.mix(0.85))
+                    .border_style(RGBColor(190, 190, 190))
+                    .draw()
+                    .map_err(err)?;
+            }
         }
         root.present().map_err(err)?;
     }

@@ -44,7 +44,13 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let root = root.margin(6, 24, 6, 6);
-        for (panel, area) in panels.iter().zip(root.split_evenly((rows, columns))) {
+        for (i, (panel, area)) in panels
+            .iter()
+            .zip(root.split_evenly((rows, columns)))
+            .enumerate()
+        {
+            // Axis titles on the outer panels only: Typst shapes every text of the SVG.
+            let (first_column, last_row) = (i % columns == 0, i / columns == rows - 1);
             let top = panel
                 .t
                 .iter()
@@ -62,8 +68,8 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
                 .map_err(err)?;
             chart
                 .configure_mesh()
-                .x_desc("Repetition (%)")
-                .y_desc("SPM{t}")
+                .x_desc(if last_row { "Repetition (%)" } else { "" })
+                .y_desc(if first_column { "SPM{t}" } else { "" })
                 .label_style((FONT, 14))
                 .axis_desc_style((FONT, 16))
                 .light_line_style(RGBColor(235, 235, 235))
