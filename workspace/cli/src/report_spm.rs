@@ -148,6 +148,23 @@ pub fn p_text(p: f64) -> String {
 
 type Figure = (String, String, FigureEntry);
 
+/// One SPM figure of the report's SPM section, as SVG with its entry.
+fn figure(
+    name: &str,
+    panels: &[SpmPanel],
+    columns: usize,
+    caption: String,
+) -> Result<Figure, String> {
+    let svg = spm_figure(panels, columns).map_err(|e| format!("figure {name}: {e}"))?;
+    let entry = FigureEntry {
+        section: "spm".into(),
+        file: format!("figures/{name}.svg"),
+        width_pct: (50 * columns as u32).clamp(50, 100),
+        caption,
+    };
+    Ok((name.to_string(), svg, entry))
+}
+
 /// The section, and its figures: the across-subject fields when they ran, and each subject's when there are
 /// few subjects.
 pub fn section(study: &Study, tables: &StudyTables) -> Result<(SpmSection, Vec<Figure>), String> {
@@ -183,16 +200,11 @@ pub fn section(study: &Study, tables: &StudyTables) -> Result<(SpmSection, Vec<F
     if ran > 0 {
         let panels: Vec<SpmPanel> = across.iter().map(|t| panel(study, t, false)).collect();
         let columns = loads_in(&across);
-        let svg =
-            spm_figure(&panels, columns).map_err(|e| format!("figure fig-spm-across: {e}"))?;
-        figures.push((
-            "fig-spm-across".to_string(),
-            svg,
-            FigureEntry {
-                section: "spm".into(),
-                file: "figures/fig-spm-across.svg".into(),
-                width_pct: (50 * columns as u32).clamp(50, 100),
-                caption: format!(
+        figures.push(figure(
+            "fig-spm-across",
+            &panels,
+            columns,
+            format!(
                     "Across subjects: paired SPM{{t}} of each subject's mean driven-joint torque curve, device − {}, n = {} subjects. Black: t; red: the critical threshold ±t* at α = {} (two-tailed, random field theory); shaded: supra-threshold clusters.",
                     reference.name.to_lowercase(),
                     across
@@ -202,9 +214,8 @@ pub fn section(study: &Study, tables: &StudyTables) -> Result<(SpmSection, Vec<F
                         .max()
                         .unwrap_or(0),
                     section.alpha
-                ),
-            },
-        ));
+            ),
+        )?);
     }
     // One sentence when every test lacked subjects; otherwise a sentence per test, with its own reason.
     let too_few = across.iter().all(|t| t.n_device < section.min_subjects);
@@ -262,22 +273,16 @@ pub fn section(study: &Study, tables: &StudyTables) -> Result<(SpmSection, Vec<F
         } else {
             study.subjects.len()
         };
-        let svg =
-            spm_figure(&panels, columns).map_err(|e| format!("figure fig-spm-within: {e}"))?;
-        figures.push((
-            "fig-spm-within".to_string(),
-            svg,
-            FigureEntry {
-                section: "spm".into(),
-                file: "figures/fig-spm-within.svg".into(),
-                width_pct: (50 * columns as u32).clamp(50, 100),
-                caption: format!(
+        figures.push(figure(
+            "fig-spm-within",
+            &panels,
+            columns,
+            format!(
                     "Within each subject (single-subject analyses): two-sample SPM{{t}} of the used reps with the device against those with the {}, device − {}. Each panel's inference concerns that subject's reps only.",
                     reference.name.to_lowercase(),
                     reference.name.to_lowercase()
-                ),
-            },
-        ));
+            ),
+        )?);
     }
     let tested = section.within.iter().filter(|e| e.note.is_none()).count();
     let differing = section

@@ -131,6 +131,37 @@ impl Study {
         &self.devices[t.device]
     }
     /// The sessions the trials name, in first-seen order; one empty name when none does.
+    /// Every comparison with the reference device a subject can have, in order: exercise, device (each but the
+    /// reference), load (those both devices run at), session.
+    pub fn comparisons(&self) -> Vec<Compared<'_>> {
+        let reference = &self.devices[self.reference_device];
+        let sessions = self.sessions();
+        let mut out = Vec::new();
+        for exercise in &self.exercises {
+            for (di, device) in self.devices.iter().enumerate() {
+                if di == self.reference_device {
+                    continue;
+                }
+                for &load_kg in device
+                    .loads_kg
+                    .iter()
+                    .filter(|l| reference.loads_kg.contains(l))
+                {
+                    for session in &sessions {
+                        out.push(Compared {
+                            exercise,
+                            device,
+                            reference,
+                            load_kg,
+                            session: session.clone(),
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+
     pub fn sessions(&self) -> Vec<String> {
         let mut out: Vec<String> = Vec::new();
         for t in &self.trials {
@@ -144,6 +175,17 @@ impl Study {
         }
         out
     }
+}
+
+/// A device against the reference device in one exercise, load and session (see [`Study::comparisons`]).
+#[derive(Clone, Debug)]
+pub struct Compared<'a> {
+    pub exercise: &'a Exercise,
+    pub device: &'a Device,
+    pub reference: &'a Device,
+    pub load_kg: f64,
+    /// Empty unless the study names sessions.
+    pub session: String,
 }
 
 /// Bounds that keep an absurd protocol from exhausting memory: each is far beyond any real study, and each is

@@ -50,83 +50,68 @@ pub struct SpmTest {
 pub fn tests(study: &Study, curves: &Curves) -> Vec<SpmTest> {
     let alpha = study.statistics.spm.alpha;
     let min_subjects = study.statistics.spm.min_subjects;
-    let reference = &study.devices[study.reference_device];
-    let sessions = study.sessions();
     let mut across = Vec::new();
     let mut within = Vec::new();
-    for exercise in &study.exercises {
-        for (di, device) in study.devices.iter().enumerate() {
-            if di == study.reference_device {
+    for c in study.comparisons() {
+        let (exercise, device, reference) = (c.exercise, c.device, c.reference);
+        let (load, session) = (c.load_kg, &c.session);
+        let condition = |subject: &str, device: &str| {
+            Condition::new(subject, &exercise.id, device, load, session)
+        };
+        let test = |design, subject: &str, n: (usize, usize), result| SpmTest {
+            design,
+            subject: subject.into(),
+            exercise: exercise.id.clone(),
+            device: device.id.clone(),
+            reference: reference.id.clone(),
+            load_kg: load,
+            session: session.clone(),
+            n_device: n.0,
+            n_reference: n.1,
+            result,
+        };
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        for subject in &study.subjects {
+            let id = &subject.params.id;
+            let with_device = curves.get(&condition(id, &device.id));
+            let with_reference = curves.get(&condition(id, &reference.id));
+            if !with_device.torque_mean.is_empty() && !with_reference.torque_mean.is_empty() {
+                a.push(with_device.torque_mean);
+                b.push(with_reference.torque_mean);
+            }
+            let (ra, rb) = (
+                curves.reps(&condition(id, &device.id)),
+                curves.reps(&condition(id, &reference.id)),
+            );
+            if ra.is_empty() && rb.is_empty() {
                 continue;
             }
-            for &load in device
-                .loads_kg
-                .iter()
-                .filter(|l| reference.loads_kg.contains(l))
-            {
-                for session in &sessions {
-                    let condition = |subject: &str, device: &str| {
-                        Condition::new(subject, &exercise.id, device, load, session)
-                    };
-                    let test = |design, subject: &str, n: (usize, usize), result| SpmTest {
-                        design,
-                        subject: subject.into(),
-                        exercise: exercise.id.clone(),
-                        device: device.id.clone(),
-                        reference: reference.id.clone(),
-                        load_kg: load,
-                        session: session.clone(),
-                        n_device: n.0,
-                        n_reference: n.1,
-                        result,
-                    };
-                    let (mut a, mut b) = (Vec::new(), Vec::new());
-                    for subject in &study.subjects {
-                        let id = &subject.params.id;
-                        let with_device = curves.get(&condition(id, &device.id));
-                        let with_reference = curves.get(&condition(id, &reference.id));
-                        if !with_device.torque_mean.is_empty()
-                            && !with_reference.torque_mean.is_empty()
-                        {
-                            a.push(with_device.torque_mean);
-                            b.push(with_reference.torque_mean);
-                        }
-                        let (ra, rb) = (
-                            curves.reps(&condition(id, &device.id)),
-                            curves.reps(&condition(id, &reference.id)),
-                        );
-                        if ra.is_empty() && rb.is_empty() {
-                            continue;
-                        }
-                        let result = if ra.len() < 2 || rb.len() < 2 {
-                            Err(format!(
-                                "needs at least 2 used reps with each device, has {} and {}",
-                                ra.len(),
-                                rb.len()
-                            ))
-                        } else {
-                            two_sample_ttest(ra, rb, alpha).map_err(|e| e.to_string())
-                        };
-                        within.push(test(
-                            Design::WithinSubject,
-                            id,
-                            (ra.len(), rb.len()),
-                            result,
-                        ));
-                    }
-                    let result = if a.len() < min_subjects {
-                        Err(format!(
-                            "{} subjects have both curves; the across-subject test needs {min_subjects} \
-                             (statistics.spm.min_subjects)",
-                            a.len()
-                        ))
-                    } else {
-                        paired_ttest(&a, &b, alpha).map_err(|e| e.to_string())
-                    };
-                    across.push(test(Design::AcrossSubjects, "", (a.len(), b.len()), result));
-                }
-            }
+            let result = if ra.len() < 2 || rb.len() < 2 {
+                Err(format!(
+                    "needs at least 2 used reps with each device, has {} and {}",
+                    ra.len(),
+                    rb.len()
+                ))
+            } else {
+                two_sample_ttest(ra, rb, alpha).map_err(|e| e.to_string())
+            };
+            within.push(test(
+                Design::WithinSubject,
+                id,
+                (ra.len(), rb.len()),
+                result,
+            ));
         }
+        let result = if a.len() < min_subjects {
+            Err(format!(
+                "{} subjects have both curves; the across-subject test needs {min_subjects} \
+                             (statistics.spm.min_subjects)",
+                a.len()
+            ))
+        } else {
+            paired_ttest(&a, &b, alpha).map_err(|e| e.to_string())
+        };
+        across.push(test(Design::AcrossSubjects, "", (a.len(), b.len()), result));
     }
     across.extend(within);
     across

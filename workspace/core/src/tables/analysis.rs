@@ -88,63 +88,49 @@ pub fn uncertainty_comparison(
     draws: &[Option<TrialDraws>],
     interval: f64,
 ) -> PolarsResult<(DataFrame, Vec<UncertaintyRow>)> {
-    let reference = &study.devices[study.reference_device];
     let mut rows = Vec::new();
+    let comparisons = study.comparisons();
     for subject in &study.subjects {
         let sid = &subject.params.id;
-        for exercise in &study.exercises {
-            for (di, device) in study.devices.iter().enumerate() {
-                if di == study.reference_device {
-                    continue;
-                }
-                for &load in device
-                    .loads_kg
-                    .iter()
-                    .filter(|l| reference.loads_kg.contains(l))
-                {
-                    for session in study.sessions() {
-                        let of = |d: &str| {
-                            curves
-                                .trial(&Condition::new(sid, &exercise.id, d, load, &session))
-                                .and_then(|t| draws.get(t)?.as_ref())
-                        };
-                        let (Some(a), Some(b)) = (of(&device.id), of(&reference.id)) else {
-                            continue;
-                        };
-                        let n = a.draws().min(b.draws());
-                        let diff = |x: &[f64], y: &[f64]| -> Vec<f64> {
-                            (0..n).map(|k| x[k] - y[k]).collect()
-                        };
-                        let points = a.points;
-                        let beyond = (0..points)
-                            .filter(|&q| {
-                                let d: Vec<f64> =
-                                    (0..n).map(|k| a.curve(k)[q] - b.curve(k)[q]).collect();
-                                let [_, lo, hi] = median_and_interval(d, interval);
-                                lo > 0.0 || hi < 0.0
-                            })
-                            .count();
-                        rows.push(UncertaintyRow {
-                            subject: sid.clone(),
-                            exercise: exercise.id.clone(),
-                            device: device.id.clone(),
-                            reference: reference.id.clone(),
-                            load_kg: load,
-                            session: session.clone(),
-                            draws: n,
-                            peak_difference: median_and_interval(
-                                diff(&a.peak_torque, &b.peak_torque),
-                                interval,
-                            ),
-                            peak_inertial_difference: median_and_interval(
-                                diff(&a.peak_inertial, &b.peak_inertial),
-                                interval,
-                            ),
-                            curve_beyond_pct: 100.0 * beyond as f64 / points as f64,
-                        });
-                    }
-                }
-            }
+        for c in &comparisons {
+            let (exercise, device, reference) = (c.exercise, c.device, c.reference);
+            let (load, session) = (c.load_kg, c.session.clone());
+            let of = |d: &str| {
+                curves
+                    .trial(&Condition::new(sid, &exercise.id, d, load, &session))
+                    .and_then(|t| draws.get(t)?.as_ref())
+            };
+            let (Some(a), Some(b)) = (of(&device.id), of(&reference.id)) else {
+                continue;
+            };
+            let n = a.draws().min(b.draws());
+            let diff = |x: &[f64], y: &[f64]| -> Vec<f64> { (0..n).map(|k| x[k] - y[k]).collect() };
+            let points = a.points;
+            let beyond = (0..points)
+                .filter(|&q| {
+                    let d: Vec<f64> = (0..n).map(|k| a.curve(k)[q] - b.curve(k)[q]).collect();
+                    let [_, lo, hi] = median_and_interval(d, interval);
+                    lo > 0.0 || hi < 0.0
+                })
+                .count();
+            rows.push(UncertaintyRow {
+                subject: sid.clone(),
+                exercise: exercise.id.clone(),
+                device: device.id.clone(),
+                reference: reference.id.clone(),
+                load_kg: load,
+                session: session.clone(),
+                draws: n,
+                peak_difference: median_and_interval(
+                    diff(&a.peak_torque, &b.peak_torque),
+                    interval,
+                ),
+                peak_inertial_difference: median_and_interval(
+                    diff(&a.peak_inertial, &b.peak_inertial),
+                    interval,
+                ),
+                curve_beyond_pct: 100.0 * beyond as f64 / points as f64,
+            });
         }
     }
     let mut keys = Keys::default();

@@ -98,55 +98,43 @@ fn comparison_table(
     curves: &Curves,
 ) -> PolarsResult<DataFrame> {
     let peaks = lookup::PeakTorques::new(&lookup::summary_rows(summary)?);
-    let reference = &study.devices[study.reference_device];
-    let sessions = study.sessions();
     let mut keys = frames::Keys::default();
     let mut reference_id = Vec::new();
     let mut values: [Vec<f64>; 9] = Default::default();
+    let comparisons = study.comparisons();
     for subject in &study.subjects {
         let sid = &subject.params.id;
-        for exercise in &study.exercises {
-            for (di, device) in study.devices.iter().enumerate() {
-                if di == study.reference_device {
-                    continue;
-                }
-                for (&load, session) in device
-                    .loads_kg
-                    .iter()
-                    .filter(|l| reference.loads_kg.contains(l))
-                    .flat_map(|l| sessions.iter().map(move |s| (l, s)))
-                {
-                    let with_reference =
-                        Condition::new(sid, &exercise.id, &reference.id, load, session);
-                    let with_device = Condition::new(sid, &exercise.id, &device.id, load, session);
-                    let (a, b) = (curves.get(&with_reference), curves.get(&with_device));
-                    if a.percent.is_empty() || b.percent.is_empty() {
-                        continue;
-                    }
-                    let peak_a = peaks.get(&with_reference);
-                    let peak_b = peaks.get(&with_device);
-                    let row = [
-                        peak_a,
-                        peak_b,
-                        peak_b - peak_a,
-                        100.0 * (peak_b - peak_a) / peak_a.abs(),
-                        comparison::rms_difference(&a.torque_mean, &b.torque_mean),
-                        comparison::pearson(&a.torque_mean, &b.torque_mean),
-                        comparison::cmc(&[&a.torque_mean, &b.torque_mean]),
-                        comparison::signed_peak(&a.inertial_mean),
-                        comparison::signed_peak(&b.inertial_mean),
-                    ];
-                    for (c, v) in values.iter_mut().zip(row) {
-                        c.push(v);
-                    }
-                    keys.subject.push(sid.clone());
-                    keys.exercise.push(exercise.id.clone());
-                    keys.device.push(device.id.clone());
-                    keys.load_kg.push(load);
-                    keys.session.push(session.clone());
-                    reference_id.push(reference.id.clone());
-                }
+        for c in &comparisons {
+            let (exercise, device, reference) = (c.exercise, c.device, c.reference);
+            let (load, session) = (c.load_kg, &c.session);
+            let with_reference = Condition::new(sid, &exercise.id, &reference.id, load, session);
+            let with_device = Condition::new(sid, &exercise.id, &device.id, load, session);
+            let (a, b) = (curves.get(&with_reference), curves.get(&with_device));
+            if a.percent.is_empty() || b.percent.is_empty() {
+                continue;
             }
+            let peak_a = peaks.get(&with_reference);
+            let peak_b = peaks.get(&with_device);
+            let row = [
+                peak_a,
+                peak_b,
+                peak_b - peak_a,
+                100.0 * (peak_b - peak_a) / peak_a.abs(),
+                comparison::rms_difference(&a.torque_mean, &b.torque_mean),
+                comparison::pearson(&a.torque_mean, &b.torque_mean),
+                comparison::cmc(&[&a.torque_mean, &b.torque_mean]),
+                comparison::signed_peak(&a.inertial_mean),
+                comparison::signed_peak(&b.inertial_mean),
+            ];
+            for (c, v) in values.iter_mut().zip(row) {
+                c.push(v);
+            }
+            keys.subject.push(sid.clone());
+            keys.exercise.push(exercise.id.clone());
+            keys.device.push(device.id.clone());
+            keys.load_kg.push(load);
+            keys.session.push(session.clone());
+            reference_id.push(reference.id.clone());
         }
     }
     let mut columns = keys.columns();
