@@ -448,3 +448,88 @@ fn the_cohort_example_runs_the_across_subject_test_and_reports_it() {
         .expect("the jerky rep's check");
     assert!(flagged[jerky] && valid[jerky]);
 }
+
+/// The report's sentences count what the tables hold: each count is recomputed here from the tables and looked
+/// for in the sentence `data.json` gives the report.
+#[test]
+fn the_reports_sentences_count_what_the_tables_hold() {
+    let out = bundled_run();
+    let data: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("data.json")).expect("data.json"))
+            .expect("json");
+    let findings = |section: &str| -> Vec<String> {
+        data[section]["findings"]
+            .as_array()
+            .expect("findings")
+            .iter()
+            .filter_map(|f| f.as_str().map(String::from))
+            .collect()
+    };
+    let has = |section: &str, sentence: &str| {
+        assert!(
+            findings(section).iter().any(|f| f.contains(sentence)),
+            "{section}: no finding contains {sentence:?}: {:?}",
+            findings(section)
+        );
+    };
+    // Overload: distinct reps flagged by at least one rule, per device, of the reps checked.
+    let o = read(out, "overload");
+    let (s, e, d, l, rep) = (
+        strs(&o, "subject"),
+        strs(&o, "exercise"),
+        strs(&o, "device"),
+        f64s(&o, "load_kg"),
+        f64s(&o, "rep"),
+    );
+    let flagged = bools(&o, "flagged");
+    let reps_of = |device: &str, only_flagged: bool| {
+        let mut seen: Vec<String> = (0..o.height())
+            .filter(|&i| d[i] == device && (!only_flagged || flagged[i]))
+            .map(|i| format!("{}/{}/{}/{}", s[i], e[i], l[i], rep[i]))
+            .collect();
+        seen.sort();
+        seen.dedup();
+        seen.len()
+    };
+    has(
+        "overload",
+        &format!(
+            "dumbbell {} of {}, spring-loaded exoskeleton {} of {}",
+            reps_of("dumbbell", true),
+            reps_of("dumbbell", false),
+            reps_of("exoskeleton", true),
+            reps_of("exoskeleton", false)
+        ),
+    );
+    // Uncertainty: comparisons whose peak difference survives.
+    let u = read(out, "uncertainty_comparison");
+    let (peak, inertial) = (
+        bools(&u, "peak_survives"),
+        bools(&u, "peak_inertial_survives"),
+    );
+    has(
+        "uncertainty",
+        &format!(
+            "in {} of {n} comparisons; the peak inertial difference in {} of {n}",
+            peak.iter().filter(|&&b| b).count(),
+            inertial.iter().filter(|&&b| b).count(),
+            n = u.height()
+        ),
+    );
+    // SPM: within-subject tests with a cluster, of those that ran; the across-subject test refused for 2 subjects.
+    let t = read(out, "spm");
+    let (design, clusters) = (strs(&t, "design"), f64s(&t, "clusters"));
+    let within: Vec<usize> = (0..t.height())
+        .filter(|&i| design[i] == "within_subject")
+        .collect();
+    let ran = within.iter().filter(|&&i| clusters[i].is_finite()).count();
+    let differ = within.iter().filter(|&&i| clusters[i] > 0.0).count();
+    has(
+        "spm",
+        &format!("Within subjects, {differ} of {ran} single-subject tests"),
+    );
+    has(
+        "spm",
+        "needs at least 6 subjects with both curves (statistics.spm.min_subjects); this study has 2",
+    );
+}
