@@ -99,7 +99,7 @@ fn clusters_in_words(e: &SpmEntry) -> String {
         .iter()
         .map(|c| {
             format!(
-                "{} over {:.0}–{:.0} % of the rep (p = {})",
+                "{} over {:.0}–{:.0} % of the rep ({})",
                 c.direction,
                 c.start_pct,
                 c.end_pct,
@@ -138,11 +138,12 @@ pub fn counts<'e>(entries: impl Iterator<Item = (&'e SpmEntry, bool, bool)>) -> 
     out
 }
 
-pub fn p_text(p: f64) -> String {
+/// A p value as a sentence says it: "p < 0.001" below that, else "p = 0.012".
+fn p_text(p: f64) -> String {
     if p < 0.001 {
-        "< 0.001".into()
+        "p < 0.001".into()
     } else {
-        format!("{p:.3}")
+        format!("p = {p:.3}")
     }
 }
 
