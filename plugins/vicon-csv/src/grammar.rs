@@ -75,6 +75,18 @@ impl<'a> Iterator for Cells<'a> {
     }
 }
 
+impl Cells<'_> {
+    /// The next cell as a number when it is a plain decimal ([`plain_cell`]), read in the same pass that finds
+    /// its end; `None` leaves the cell, whatever it is, for [`Iterator::next`] and [`value`].
+    pub(crate) fn next_plain(&mut self) -> Option<f64> {
+        let rest = self.rest?;
+        let (v, end) = plain_cell(rest.as_bytes(), self.delimiter)?;
+        // `end` is at the ASCII delimiter or the end of the line, a character boundary either way.
+        self.rest = rest.get(end + 1..);
+        Some(v)
+    }
+}
+
 /// The first cell, trimmed, and whether every other cell is empty (a padded line).
 pub(crate) fn lone_cell(line: &str, delimiter: Option<Delimiter>) -> (&str, bool) {
     let mut it = cells(line, delimiter);
@@ -168,6 +180,88 @@ fn plain_decimal(bytes: &[u8]) -> Option<f64> {
     Some(if negative { -value } else { value })
 }
 
+const ONES: u128 = 0x0101_0101_0101_0101_0101_0101_0101_0101;
+
+/// The first 16 bytes as one number, the first byte lowest; past the end of the line the bytes are NUL, which
+/// no number has, so a cell at the end of a line goes through the same steps as one in the middle.
+fn window(bytes: &[u8]) -> u128 {
+    match bytes.first_chunk::<16>() {
+        Some(chunk) => u128::from_le_bytes(*chunk),
+        None => {
+            let mut buf = [0u8; 16];
+            for (slot, &b) in buf.iter_mut().zip(bytes) {
+                *slot = b;
+            }
+            u128::from_le_bytes(buf)
+        }
+    }
+}
+
+/// The top bit of every byte of `values` that is not 0 to 9, that is of the bytes that were not ASCII digits
+/// before the XOR with `b'0'`. The low seven bits are added without a carry out of the byte, so no byte disturbs
+/// another.
+fn non_digits(values: u128) -> u128 {
+    ((values & (ONES * 0x7F)).wrapping_add(ONES * 0x76) | values) & (ONES * 0x80)
+}
+
+/// The number that the first `n` digit values of a word (`n` at most 8) spell, the first most significant.
+fn spell(values: u64, n: u32) -> u64 {
+    // Moved to the top of the word, the digits have zeros below them, which read as leading zeros; the
+    // bytes after them fall off. No digits (`n == 0`) is the number 0.
+    let v = values.checked_shl(64 - 8 * n).unwrap_or(0);
+    // Neighbouring pairs of digits, then of pairs, then of quads, each joined by one multiplication.
+    let v = (v.wrapping_mul(10 << 8 | 1) >> 8) & 0x00FF_00FF_00FF_00FF;
+    let v = (v.wrapping_mul(100 << 16 | 1) >> 16) & 0x0000_FFFF_0000_FFFF;
+    v.wrapping_mul(10_000 << 32 | 1) >> 32
+}
+
+const POW10_INT: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
+
+/// A data cell at the start of `bytes` that is a plain decimal, `-123.4567`, ending at `delimiter` or at the
+/// end of the line: its value and where it ends. It reads what [`plain_decimal`] reads, with at most 7 digits
+/// either side of the point so that each side fits in one word, and the value is the same double: the same
+/// integer divided by the same power of ten. Anything else, a gap included, is `None`, for the general path.
+/// The 16 bytes are read at once, so where the cell ends waits on one load, not on one per part.
+pub(crate) fn plain_cell(bytes: &[u8], delimiter: u8) -> Option<(f64, usize)> {
+    let text = window(bytes);
+    let values = text ^ (ONES * u128::from(b'0'));
+    let first = text as u8;
+    let negative = first == b'-';
+    let sign = u32::from(negative || first == b'+');
+    // A sign is not a digit, but it does not end the digits either.
+    let stops = non_digits(values) & !(u128::from(sign) << 7);
+    let point = stops.trailing_zeros() / 8;
+    if point >= 8 {
+        return None;
+    }
+    // The sign's byte, zeroed, reads as a leading zero.
+    let whole = spell(values as u64 & !(u64::from(sign) * 0xFF), point);
+    let (mantissa, end, after_point) = if (text >> (8 * point)) as u8 == b'.' {
+        let shift = 8 * (point + 1);
+        let fraction_len = (stops >> shift).trailing_zeros() / 8;
+        let scale = POW10_INT.get(fraction_len as usize)?;
+        let fraction = spell((values >> shift) as u64, fraction_len);
+        (
+            whole * scale + fraction,
+            point + 1 + fraction_len,
+            fraction_len,
+        )
+    } else {
+        (whole, point, 0)
+    };
+    if point == sign && after_point == 0 {
+        return None;
+    }
+    let end = end as usize;
+    if bytes.get(end).is_some_and(|&b| b != delimiter) {
+        return None;
+    }
+    // At most 14 digits, so the integer is below 2^53 and exact as a double; the signed conversion is one
+    // instruction where the unsigned one is several.
+    let value = mantissa as i64 as f64 / POW10[after_point as usize];
+    Some((if negative { -value } else { value }, end))
+}
+
 /// Frame and sub-frame numbers. Some re-saved files write `12.0`, so an integral float is accepted too.
 pub(crate) fn whole(cell: &str) -> Option<u64> {
     let cell = cell.trim_ascii();
@@ -177,6 +271,31 @@ pub(crate) fn whole(cell: &str) -> Option<u64> {
     match cell.parse::<f64>() {
         Ok(v) if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v < 9.0e15 => Some(v as u64),
         _ => None,
+    }
+}
+
+/// Checks that a row read through [`Cells::next_plain`] has the cells and values that splitting it and reading
+/// every cell with [`value`] gives; the message says where they differ.
+#[cfg(test)]
+pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), String> {
+    let decimal_comma = delimiter == Delimiter::Semicolon;
+    let expected: Vec<&str> = line.split(delimiter.as_char()).collect();
+    let mut it = data_cells(line, delimiter);
+    for (i, cell) in expected.iter().enumerate() {
+        if let Some(v) = it.next_plain() {
+            let general = value(cell, decimal_comma);
+            if general.map(|g| g.map(f64::to_bits)) != Ok(Some(v.to_bits())) {
+                return Err(format!(
+                    "cell {i}, {cell:?}: {v:?} where the general path has {general:?}"
+                ));
+            }
+        } else if it.next() != Some(*cell) {
+            return Err(format!("cell {i}, {cell:?}: not the same cell"));
+        }
+    }
+    match (it.next_plain(), it.next()) {
+        (None, None) => Ok(()),
+        _ => Err(format!("{line:?}: more cells than {}", expected.len())),
     }
 }
 
@@ -251,6 +370,55 @@ mod tests {
         }
         let ours: Vec<&str> = data_cells("1,5;2", Delimiter::Semicolon).collect();
         assert_eq!(ours, ["1,5", "2"]);
+    }
+
+    #[test]
+    fn the_one_pass_path_reads_what_the_general_path_reads() {
+        let lines = [
+            "",
+            ",",
+            "1,0,123.4567,-1234.5679,0.0001,,+5,.5,5.,.,-,1e5, 2,3 ,x",
+            "1234567.1234567,12345678.5,1.12345678,-0,00000000000000012.5",
+            "1,2,3",
+            "-12.5",
+            "1.5,",
+            "1.5,-",
+            "1.5\0,2",
+            "12.34é,5",
+            "99999999999999.9,0.000000000000001",
+        ];
+        for line in lines {
+            assert_eq!(plain_path_agrees(line, Delimiter::Comma), Ok(()));
+            let semicolons = line.replace(',', ";");
+            assert_eq!(plain_path_agrees(&semicolons, Delimiter::Semicolon), Ok(()));
+        }
+        assert_eq!(
+            plain_path_agrees("1;2,5;-3,25;4.5", Delimiter::Semicolon),
+            Ok(())
+        );
+        let mut it = data_cells("-123.4567,1234.5679", Delimiter::Comma);
+        assert_eq!(it.next_plain(), Some(-123.4567));
+        assert_eq!(it.next_plain(), Some(1234.5679));
+        assert_eq!(it.next_plain(), None);
+    }
+
+    #[test]
+    fn eight_digits_at_a_time() {
+        let ends = |text: &[u8]| non_digits(window(text) ^ (ONES * 0x30)).trailing_zeros() / 8;
+        for n in 0..=8 {
+            let text = &"12345678x"[..n];
+            let values = window(text.as_bytes()) ^ (ONES * 0x30);
+            assert_eq!(ends(text.as_bytes()) as usize, n, "{text:?}");
+            assert_eq!(
+                spell(values as u64, n as u32),
+                text.parse().unwrap_or(0),
+                "{text:?}"
+            );
+        }
+        assert_eq!(ends(b"12/:45"), 2);
+        assert_eq!(ends(b"\xff9"), 0);
+        assert_eq!(ends(b"1234567890123456"), 16);
+        assert_eq!(spell(0x0700_0000_0000_0000, 8), 7);
     }
 
     #[test]

@@ -426,9 +426,29 @@ fn row(
         })?;
 
     let mut found = 2;
-    for (i, cell) in it.enumerate() {
-        let column = i + 2;
-        found = column + 1;
+    // Nearly every cell of a row is a plain decimal; the general loop below takes over from the first that is
+    // not, and is where every odd cell gets its message.
+    for (values, divisor) in columns.values.iter_mut().zip(&header.divisors) {
+        let Some(v) = it.next_plain() else {
+            break;
+        };
+        values.push(v / divisor);
+        found += 1;
+    }
+    loop {
+        let column = found;
+        let i = column - 2;
+        if column < header.width
+            && let Some(v) = it.next_plain()
+        {
+            columns.values[i].push(v / header.divisors[i]);
+            found += 1;
+            continue;
+        }
+        let Some(cell) = it.next() else {
+            break;
+        };
+        found += 1;
         if column >= header.width {
             if !cell.trim().is_empty() {
                 return Err(Problem::ExtraCell {

@@ -74,3 +74,19 @@ proptest! {
         prop_assert_eq!(read.to_bits(), expected.to_bits(), "{}", text);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(cases().max(2000)))]
+
+    /// Rows read in one pass have the cells and values that splitting them and reading each cell gives.
+    #[test]
+    fn rows_read_in_one_pass_as_cell_by_cell(
+        cells in proptest::collection::vec("[-+]?[0-9]{0,9}[.]?[0-9]{0,9}|[0-9.,;e +-]{0,6}", 0..12),
+        semicolon in any::<bool>(),
+    ) {
+        use crate::grammar::{Delimiter, plain_path_agrees};
+        let delimiter = if semicolon { Delimiter::Semicolon } else { Delimiter::Comma };
+        let line = cells.join(&delimiter.as_char().to_string());
+        prop_assert_eq!(plain_path_agrees(&line, delimiter), Ok(()));
+    }
+}
