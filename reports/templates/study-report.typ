@@ -334,15 +334,22 @@ These trials could not be computed; every number above comes from the others.
 ]
 
 = Repetition selection
+// A study of many trials lists only those whose selection departs from the rule's first choice; every trial is in
+// tables/reps.csv.
+#let plain(s) = s.rejected.len() == 0 and s.found == data.methods.performed and s.used == range(1, data.methods.analysed + 1)
+#let listed = if data.selection.len() > 48 { data.selection.filter(s => not plain(s)) } else { data.selection }
+#if listed.len() < data.selection.len() [#(data.selection.len() - listed.len()) of the #data.selection.len() trials found all #data.methods.performed reps valid and used the first #data.methods.analysed. The table lists the other #listed.len(), and `tables/reps.csv` has every rep of every trial.]
+#if listed.len() > 0 [
 #figure(
   table(
     columns: 4,
     align: (left, right, left, left),
     table.header[Trial][Reps found][Used][Rejected, with the rule broken],
-    ..data.selection.map(s => (raw(s.trial), str(s.found), s.used.map(str).join(", "), if s.rejected.len() == 0 [–] else [#s.rejected.join("; ")])).flatten(),
+    ..listed.map(s => (raw(s.trial), str(s.found), s.used.map(str).join(", "), if s.rejected.len() == 0 [–] else [#s.rejected.join("; ")])).flatten(),
   ),
   caption: [Which repetitions each trial contributes.],
 )
+]
 
 = Provenance
 #set par(justify: false)
