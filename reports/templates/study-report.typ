@@ -23,7 +23,8 @@
   }
   if x < 0 { "−" + out } else { out }
 }
-#let msd(v, digits: 2) = if v.sd == none { num(v.mean, digits: digits) } else [#num(v.mean, digits: digits) ± #num(v.sd, digits: digits)]
+// Table cells are plain strings where they can be: one run of text is laid out faster than content pieces.
+#let msd(v, digits: 2) = if v.sd == none { num(v.mean, digits: digits) } else { num(v.mean, digits: digits) + " ± " + num(v.sd, digits: digits) }
 
 #set document(title: data.title, author: data.authors)
 // Long tables (a cohort's) run over pages rather than off the end of one.
@@ -45,7 +46,9 @@
 #set par(justify: true)
 #set heading(numbering: "1.")
 #show heading.where(level: 1): set block(above: 1.4em, below: 0.8em)
-#show table: set text(size: 8.5pt)
+// Cells are short: neither justified nor hyphenated, which also spares them the optimising line breaker.
+#show table: set text(size: 8.5pt, hyphenate: false)
+#show table: set par(justify: false)
 #set table(stroke: (x, y) => if y == 0 { (bottom: 0.6pt) } else { none }, inset: (x: 4pt, y: 3pt))
 #show figure.caption: set text(size: 9pt)
 
@@ -89,7 +92,7 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
     columns: 5,
     align: (left, left, left, right, right),
     table.header[Exercise][Movement][Plane and joint][Target range (°)][Lift / lower (s)],
-    ..data.methods.exercises.map(e => (e.name, raw(e.movement), if e.movement == "lateral_raise" [frontal, shoulder abd-add] else if e.movement == "front_raise" [sagittal, shoulder flx-ext] else if e.movement == "curl" [sagittal, elbow flx-ext] else [–], [#num(e.range_deg.at(0), digits: 0)–#num(e.range_deg.at(1), digits: 0)], [#num(e.lift_s, digits: 1) / #num(e.lower_s, digits: 1)])).flatten(),
+    ..data.methods.exercises.map(e => (e.name, raw(e.movement), if e.movement == "lateral_raise" [frontal, shoulder abd-add] else if e.movement == "front_raise" [sagittal, shoulder flx-ext] else if e.movement == "curl" [sagittal, elbow flx-ext] else [–], num(e.range_deg.at(0), digits: 0) + "–" + num(e.range_deg.at(1), digits: 0), num(e.lift_s, digits: 1) + " / " + num(e.lower_s, digits: 1))).flatten(),
   ),
   caption: [Exercises of the protocol.],
 )
@@ -119,7 +122,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
     columns: 11,
     align: (left, left, left, right, left, right, right, right, right, right, right),
     table.header[Subject][Exercise][Device][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
-    ..data.summary.map(r => (if r.session == "" { r.subject } else [#r.subject, #r.session], r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), [#num(100 * r.inertial_share, digits: 1) %])).flatten(),
+    ..data.summary.map(r => (if r.session == "" { r.subject } else [#r.subject, #r.session], r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), num(100 * r.inertial_share, digits: 1) + " %")).flatten(),
   ),
   caption: [Per-condition statistics over the used reps (mean ± SD). Torques are those of the driven joint. The inertial share is the peak inertial torque over the peak total torque.],
 )
@@ -135,7 +138,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
     columns: 11,
     align: (left, left, left, right, right, right, right, right, right, right, right),
     table.header[Subject][Exercise][Device][Load (kg)][#data.comparison.reference peak (N·m)][Device peak (N·m)][Difference (N·m)][Difference][RMS of curve difference (N·m)][Pearson $r$][CMC],
-    ..data.comparison.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), num(r.reference_peak_nm), num(r.peak_nm), num(r.peak_difference_nm), [#num(r.peak_difference_pct, digits: 1) %], num(r.rms_difference_nm), num(r.pearson_r, digits: 3), if r.cmc == none [–] else { num(r.cmc, digits: 3) })).flatten(),
+    ..data.comparison.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), num(r.reference_peak_nm), num(r.peak_nm), num(r.peak_difference_nm), num(r.peak_difference_pct, digits: 1) + " %", num(r.rms_difference_nm), num(r.pearson_r, digits: 3), if r.cmc == none [–] else { num(r.cmc, digits: 3) })).flatten(),
   ),
   caption: [Each device against the #lower(data.comparison.reference) at the same nominal load. Peaks are the mean over the used reps of each rep's peak driven-joint torque; the RMS difference, Pearson's $r$ and the coefficient of multiple correlation (CMC, Kadaba et al. 1989) compare the mean curves over the normalised repetition. $r$ sees the shape only; the CMC also penalises offset and scale, and is undefined (–) when the curves differ more between them than they vary over the rep.],
 )
@@ -147,6 +150,9 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 *Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
 
+// Typst lays out the runs between page breaks in parallel, so the long sections start on a page of their own:
+// two cores then share the layout.
+#pagebreak(weak: true)
 = Statistics of the curves
 *SPM{t}.* Each device's driven-joint torque curve is compared with the #lower(data.spm.reference)'s over the whole normalised repetition by statistical parametric mapping (Pataky 2012): a t value at every point, the field's smoothness (FWHM) estimated from the normalised residuals (Kiebel et al. 1999), and the critical threshold $t^*$ above which a t field this smooth rises with probability α = #data.spm.alpha anywhere, two-tailed (random field theory, Worsley et al. 1996). Runs of points beyond $plus.minus t^*$ are clusters; each cluster's p value is that of its extent under Cao's (1999) law for t fields, which is more conservative for large clusters than the Gaussian-shaped law spm1d uses. $t > 0$ where the device's torque is the larger. *Across subjects* the test is paired, on each subject's mean curve, and needs at least #data.spm.min_subjects subjects (`statistics.spm.min_subjects`). *Within a subject* the used reps with the device are compared with those with the #lower(data.spm.reference) by the two-sample test (reps of two devices are not pairs); such a result describes that subject's reps only.
 
@@ -174,7 +180,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
     columns: 9,
     align: (left, left, left, right, right, right, right, right, left),
     table.header[Subject][Exercise][Device][Load (kg)][Reps][$nu$][FWHM (%)][$t^*$][Clusters],
-    ..data.spm.within.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), [#e.n_device / #e.n_reference], if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
+    ..data.spm.within.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device) + " / " + str(e.n_reference), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
   ),
   caption: [Within each subject (single-subject analyses): two-sample SPM{t} of the used reps, device − #lower(data.spm.reference). Reps: with the device / with the #lower(data.spm.reference).],
 )
@@ -207,7 +213,7 @@ The segment masses, centre-of-mass ratios and radii of gyration are regression e
   figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
 }
 
-#let iv(v) = [#num(v.at(0)) [#num(v.at(1)), #num(v.at(2))]]
+#let iv(v) = num(v.at(0)) + " [" + num(v.at(1)) + ", " + num(v.at(2)) + "]"
 #if u.listed [
 #figure(
   table(
@@ -247,7 +253,7 @@ Every detected rep of a subject the limits cover, valid or not, is checked again
     columns: 7,
     align: (left, right, left, left, right, right, left),
     table.header[Trial][Rep][Status][Measure][Value][Limit][Basis],
-    ..o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, [#num(f.value, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], [#num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) #f.unit], text(size: 7pt, f.basis))).flatten(),
+    ..o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, num(f.value, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, text(size: 7pt, f.basis))).flatten(),
   ),
   caption: [Reps that pass a limit, one line per limit passed#if o.flagged_total > o.flagged.len() [ (the first #o.flagged.len() of #o.flagged_total; all are in `tables/overload.csv`)]. Status: whether the rep was among those analysed.],
 )
@@ -258,6 +264,7 @@ Every detected rep of a subject the limits cover, valid or not, is checked again
   ]
 }
 
+#pagebreak(weak: true)
 = Design analysis
 The paper's aim is a device that replaces free weights with less inertial load. This section asks the model plugins, for static postures across each exercise's range, how much inertia each device adds about the driven joint and which settings make it emulate each load. Nothing here is typed in: the numbers come from the same models as the torques above.
 
@@ -333,6 +340,7 @@ These trials could not be computed; every number above comes from the others.
 )
 ]
 
+#pagebreak(weak: true)
 = Repetition selection
 // A study of many trials lists only those whose selection departs from the rule's first choice; every trial is in
 // tables/reps.csv.

@@ -443,7 +443,9 @@ fn aggregation(c: &mut Criterion) {
                 },
             );
             sink.add(&outcomes).expect("add");
-            sink.finish().expect("finish")
+            let (tables, pending) = sink.finish().expect("finish");
+            pending.write().expect("write");
+            tables
         })
     });
     g.finish();
@@ -487,7 +489,22 @@ fn report(c: &mut Criterion) {
             figures.push((name, std::fs::read_to_string(&p).expect("svg")));
         }
     }
-    figures.sort();
+    // In the order the report shows them, as a run hands them over: the report waits for each in turn.
+    let shown: Vec<String> =
+        serde_json::from_str::<serde_json::Value>(&json).expect("json")["figures"]
+            .as_array()
+            .map(|a| {
+                a.iter()
+                    .filter_map(|f| f["file"].as_str())
+                    .map(|f| {
+                        f.trim_start_matches("figures/")
+                            .trim_end_matches(".pdf")
+                            .to_string()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+    figures.sort_by_key(|(name, _)| shown.iter().position(|s| s == name).unwrap_or(usize::MAX));
     let target = dir.path().join("render");
     let mut g = c.benchmark_group("report");
     g.sample_size(20);

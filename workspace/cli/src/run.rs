@@ -13,7 +13,7 @@ use armbench_core::manifest::{self, InputEntry, Manifest, TrialCounts};
 use armbench_core::output::{self, Staged};
 use armbench_core::plan::Study;
 use armbench_core::study::StudyPlugins;
-use armbench_core::tables::{Sink, TableOptions};
+use armbench_core::tables::{Sink, StudyTables, TableOptions};
 use armbench_core::trial::{RunOptions, TrialError, TrialOutcome};
 
 use crate::commands::{FAILED, load, prepare, registry};
@@ -407,43 +407,28 @@ impl Context<'_> {
             ));
             return Err(ExitCode::from(FAILED));
         }
-        let mut failures: Vec<armbench_report::FailureEntry> = trial_errors
+        let failures: Vec<armbench_report::FailureEntry> = trial_errors
             .iter()
             .map(|e| armbench_report::FailureEntry {
                 what: e.trial_id().to_string(),
                 error: e.to_string(),
             })
             .collect();
-        let tables = sink
+        let (tables, pending) = sink
             .finish()
-            .map_err(|e| failed("writing the tables", &e))?;
+            .map_err(|e| failed("computing the tables", &e))?;
         self.timings.mark("reps, summary and comparison tables");
         let mut manifest = self.manifest(prints, keys, &tally, outputs_key)?;
         let failed_count = failures.len();
-        if study.report_pdf {
-            let design = match armbench_core::design::analyse(study, self.plugins) {
-                Ok(design) => design,
-                Err(e) if !failures.is_empty() && !args.stop_on_error => {
-                    // The plugin that failed the trials usually fails here too; the report says so instead of
-                    // vanishing.
-                    failures.push(armbench_report::FailureEntry {
-                        what: "design analysis".into(),
-                        error: e.clone(),
-                    });
-                    armbench_core::design::Design::empty(&study.devices[study.reference_device].id)
-                }
-                Err(e) => return Err(failed("the design analysis", &e)),
-            };
-            self.timings.mark("design analysis");
-            let (mut data, figures) =
-                report_data::build(study, self.plugins, &outcomes, &tables, &design, failures)
-                    .map_err(|e| failed("preparing the report", &e))?;
-            crate::provenance::summarise(&mut data.provenance, &manifest);
-            self.timings.mark("report data and figures");
-            armbench_report::render(staged.dir(), &data, &figures)
-                .map_err(|e| failed("rendering the report", &e))?;
-            self.timings.mark("typst: report and figure PDFs");
-        }
+        // The whole-study tables are encoded to files while the report is made from them in memory.
+        let (written, reported) = rayon::join(
+            || pending.write(),
+            || self.report(&outcomes, &tables, &manifest, failures, staged.dir()),
+        );
+        reported?;
+        written.map_err(|e| failed("writing the tables", &e))?;
+        self.timings
+            .mark("the whole-study tables written (beside the report)");
         manifest.outputs =
             manifest::list_outputs(staged.dir()).map_err(|e| failed("listing the outputs", &e))?;
         let manifest_path = staged.dir().join(manifest::FILE);
@@ -481,6 +466,44 @@ impl Context<'_> {
             return Err(ExitCode::from(FAILED));
         }
         Ok((tally.recomputed, tally.from_cache, shown))
+    }
+
+    /// The design analysis, the report's data and figures, and the PDFs, when the study asks for a report.
+    fn report(
+        &self,
+        outcomes: &[TrialOutcome],
+        tables: &StudyTables,
+        manifest: &Manifest,
+        mut failures: Vec<armbench_report::FailureEntry>,
+        dir: &Path,
+    ) -> Result<(), ExitCode> {
+        let (study, args) = (self.study, self.args);
+        if !study.report_pdf {
+            return Ok(());
+        }
+        let design = match armbench_core::design::analyse(study, self.plugins) {
+            Ok(design) => design,
+            Err(e) if !failures.is_empty() && !args.stop_on_error => {
+                // The plugin that failed the trials usually fails here too; the report says so instead of
+                // vanishing.
+                failures.push(armbench_report::FailureEntry {
+                    what: "design analysis".into(),
+                    error: e.clone(),
+                });
+                armbench_core::design::Design::empty(&study.devices[study.reference_device].id)
+            }
+            Err(e) => return Err(failed("the design analysis", &e)),
+        };
+        self.timings.mark("design analysis");
+        let (mut data, figures) =
+            report_data::build(study, self.plugins, outcomes, tables, &design, failures)
+                .map_err(|e| failed("preparing the report", &e))?;
+        crate::provenance::summarise(&mut data.provenance, manifest);
+        self.timings.mark("report data and figures");
+        armbench_report::render(dir, &data, &figures)
+            .map_err(|e| failed("rendering the report", &e))?;
+        self.timings.mark("typst: report and figure PDFs");
+        Ok(())
     }
 
     fn manifest(

@@ -3,7 +3,10 @@
 //! whose rows share a y range (total torque above, its inertial part below). Fig. 7: the inertia a device adds
 //! about the driven joint against dumbbells, as grouped bars.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+
+use crate::dashes::Dashes;
 
 /// The font family named in the SVG; Typst resolves it from its embedded fonts.
 pub(crate) const FONT: &str = "Libertinus Serif";
@@ -120,12 +123,9 @@ pub(crate) fn err(e: impl std::fmt::Display) -> String {
 }
 
 fn draw_series<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<
-        'a,
-        DB,
-        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
-    >,
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     s: &CurveSeries,
+    dashes: &mut Dashes,
 ) -> Result<(), String> {
     let c = colour(s.colour);
     let (low, high) = s.edges();
@@ -154,28 +154,63 @@ fn draw_series<'a, DB: DrawingBackend + 'a>(
         Some(b) => format!("{}: mean, {}", s.label, b.name),
         None => format!("{}: mean ± SD", s.label),
     };
-    if let Some((on, off)) = dash(s.style) {
-        chart
-            .draw_series(DashedLineSeries::new(mean, on, off, c.stroke_width(2)))
-            .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| {
-                // The swatch shows the pattern: up to four dashes over its 20 px, cut at the end.
-                let piece = |k: u32| {
-                    let from = (k * (on + off)).min(20) as i32;
-                    let to = (k * (on + off) + on).min(20) as i32;
-                    PathElement::new(vec![(from, 0), (to, 0)], c.stroke_width(2))
-                };
-                EmptyElement::at((x, y)) + piece(0) + piece(1) + piece(2) + piece(3)
-            });
-    } else {
-        chart
-            .draw_series(LineSeries::new(mean, c.stroke_width(2)))
-            .map_err(err)?
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
-    }
+    let stroke = match dash(s.style) {
+        Some(pattern) => dashes.stand_in(c, pattern),
+        None => c,
+    };
+    chart
+        .draw_series(LineSeries::new(mean, stroke.stroke_width(2)))
+        .map_err(err)?
+        .label(label)
+        // The swatch is 20 px of the line, dashed as it is.
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], stroke.stroke_width(2)));
     Ok(())
+}
+
+/// The colour of the grid lines.
+const GRID: RGBColor = RGBColor(215, 215, 215);
+
+/// What a panel of a grid labels: axis titles on the outer panels only, and tick numbers only where they are not
+/// the same as the neighbouring panel's (the bottom row's x axis, the first column's y axis when a row shares
+/// its y range). Every text is an element that Typst shapes and converts, and a grid repeats them panel by panel.
+pub(crate) struct Labels<'s> {
+    pub x_title: Option<&'s str>,
+    pub y_title: Option<&'s str>,
+    pub x_numbers: bool,
+    pub y_numbers: bool,
+}
+
+/// The grid, ticks and axis labels of a panel over 0-100 % of the repetition, with (tick number, axis title)
+/// font sizes. plotters' light grid is turned off: at one light line per tick it drew every grid line twice.
+/// Numbers left out are drawn transparent, which the SVG backend skips, so the ticks stay.
+pub(crate) fn percent_mesh<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    labels: Labels<'_>,
+    (number, title): (u32, u32),
+) -> Result<(), String> {
+    let style = |shown: bool| {
+        (FONT, number)
+            .into_font()
+            .color(&if shown { BLACK.to_rgba() } else { TRANSPARENT })
+    };
+    let mut mesh = chart.configure_mesh();
+    if let Some(d) = labels.x_title {
+        mesh.x_desc(d);
+    }
+    if let Some(d) = labels.y_title {
+        mesh.y_desc(d);
+    }
+    mesh.x_label_style(style(labels.x_numbers))
+        .y_label_style(style(labels.y_numbers))
+        .axis_desc_style((FONT, title))
+        .bold_line_style(GRID)
+        .light_line_style(TRANSPARENT)
+        .x_labels(6)
+        .y_labels(7)
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .draw()
+        .map_err(err)
 }
 
 /// The panels in a grid of `columns`, filled row by row. Each row has its own y range.
@@ -184,6 +219,7 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
     let rows = panels.len().div_ceil(columns).max(1);
     let (width, height) = (460 * columns as u32 + 20, 400 * rows as u32);
     let mut svg = String::new();
+    let mut dashes = Dashes::default();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
@@ -203,29 +239,19 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
                 .y_label_area_size(58)
                 .build_cartesian_2d(0f64..100f64, y0..y1)
                 .map_err(err)?;
-            // Axis titles on the outer panels only, and one legend a row: every text is an element Typst shapes
-            // and converts, and a grid repeats them panel by panel.
             let (first_column, last_row) = (i % columns == 0, i / columns == rows - 1);
-            chart
-                .configure_mesh()
-                .x_desc(if last_row { "Repetition (%)" } else { "" })
-                .y_desc(if first_column {
-                    panel.y_label.as_str()
-                } else {
-                    ""
-                })
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 17))
-                .light_line_style(RGBColor(235, 235, 235))
-                .max_light_lines(1)
-                .x_labels(6)
-                .y_labels(7)
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .draw()
-                .map_err(err)?;
+            percent_mesh(
+                &mut chart,
+                Labels {
+                    x_title: last_row.then_some("Repetition (%)"),
+                    y_title: first_column.then_some(panel.y_label.as_str()),
+                    x_numbers: last_row,
+                    y_numbers: first_column,
+                },
+                (15, 17),
+            )?;
             for s in &panel.series {
-                draw_series(&mut chart, s)?;
+                draw_series(&mut chart, s, &mut dashes)?;
             }
             if first_column {
                 chart
@@ -240,7 +266,7 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
         }
         root.present().map_err(err)?;
     }
-    Ok(svg)
+    Ok(dashes.apply(svg))
 }
 
 /// An integer with thousands separators, as the paper prints kg·mm².
@@ -349,6 +375,37 @@ pub fn inertia_figure(groups: &[InertiaGroup]) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_device_after_the_first_is_one_dashed_line_and_its_swatch() {
+        let series = |style: usize| CurveSeries {
+            label: format!("device {style}"),
+            percent: (0..=100).map(f64::from).collect(),
+            mean: (0..=100).map(|k| f64::from(k).sin()).collect(),
+            sd: vec![0.1; 101],
+            colour: 1,
+            style,
+            band: None,
+        };
+        let panel = TorquePanel {
+            title: "panel".into(),
+            y_label: "Torque (N·m)".into(),
+            series: vec![series(0), series(1)],
+        };
+        let svg = torque_figure(&[panel], 1).expect("svg");
+        // The curve and its legend swatch, each one element; plotters' own dashes were a polyline per dash.
+        assert_eq!(svg.matches("stroke-dasharray=\"7 4\"").count(), 2);
+        assert!(svg.contains("stroke=\"#D66027\" stroke-dasharray=\"7 4\""));
+        assert!(
+            !svg.contains("#D66026") && !svg.contains("#D66025"),
+            "no stand-in colour is left"
+        );
+        assert!(
+            svg.matches("<polyline").count() < 30,
+            "{}",
+            svg.matches("<polyline").count()
+        );
+    }
 
     #[test]
     fn every_bar_and_legend_entry_is_drawn() {

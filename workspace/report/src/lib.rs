@@ -2,6 +2,7 @@
 //! into a PDF. It knows nothing of polars or plugins: it renders the plain [`ReportData`] it is given.
 
 mod analysis_data;
+mod dashes;
 mod data;
 mod figures;
 mod spm_figure;
@@ -43,8 +44,7 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
 
 /// Writes `report.typ`, `data.json`, `figures/*.svg`, `figures/*.pdf` and `report.pdf` into `dir`.
 ///
-/// The report and the figures' own PDFs are compiled at the same time: the report is most of the work, and
-/// the figures fill the other core meanwhile.
+/// Each figure's SVG is compiled once, to its own PDF, and the report embeds those PDFs.
 pub fn render(
     dir: &Path,
     data: &ReportData,
@@ -73,32 +73,30 @@ pub fn render_json(
 ) -> Result<(), ReportError> {
     let figure_dir = dir.join("figures");
     std::fs::create_dir_all(&figure_dir).map_err(io(&figure_dir))?;
-    let mut files: Vec<(String, Vec<u8>)> = vec![("data.json".into(), json.as_bytes().to_vec())];
+    let mut pdf_paths = Vec::new();
     for (name, svg) in figures {
         let rel = format!("figures/{name}.svg");
         std::fs::write(dir.join(&rel), svg).map_err(io(&dir.join(&rel)))?;
-        files.push((rel, svg.clone().into_bytes()));
+        pdf_paths.push(format!("figures/{name}.pdf"));
     }
-    let (report, singles) = std::thread::scope(|scope| {
-        let report = scope.spawn(|| world::compile(TEMPLATE, &files, &[], today));
-        let singles: Vec<Result<Vec<u8>, ReportError>> = figures
-            .iter()
-            .map(|(name, _)| {
-                let rel = format!("figures/{name}.svg");
-                world::compile(FIGURE_PAGE, &files, &[("figure", &rel)], today)
-            })
-            .collect();
-        let report = report.join().unwrap_or_else(|_| {
-            Err(ReportError::Typst(
-                "the Typst compiler stopped unexpectedly (a panic)".into(),
-            ))
-        });
-        (report, singles)
-    });
-    for ((name, _), single) in figures.iter().zip(singles) {
-        let pdf = dir.join(format!("figures/{name}.pdf"));
-        std::fs::write(&pdf, single?).map_err(io(&pdf))?;
+    // The figures are compiled at once, and the report after them: it embeds their PDFs rather than
+    // converting each SVG a second time.
+    use rayon::prelude::*;
+    let singles: Vec<Result<Vec<u8>, ReportError>> = figures
+        .par_iter()
+        .map(|(name, svg)| {
+            let rel = format!("figures/{name}.svg");
+            let files = [(rel.clone(), svg.clone().into_bytes())];
+            world::compile(FIGURE_PAGE, &files, &[("figure", &rel)], today)
+        })
+        .collect();
+    let mut files = vec![("data.json".to_string(), json.as_bytes().to_vec())];
+    for (path, single) in pdf_paths.into_iter().zip(singles) {
+        let pdf = single?;
+        std::fs::write(dir.join(&path), &pdf).map_err(io(&dir.join(&path)))?;
+        files.push((path, pdf));
     }
+    let report = world::compile(TEMPLATE, &files, &[], today);
     std::fs::write(dir.join("data.json"), json).map_err(io(&dir.join("data.json")))?;
     std::fs::write(dir.join("report.typ"), TEMPLATE).map_err(io(&dir.join("report.typ")))?;
     std::fs::write(dir.join("report.pdf"), report?).map_err(io(&dir.join("report.pdf")))?;

@@ -3,7 +3,8 @@
 
 use plotters::prelude::*;
 
-use crate::figures::{FONT, colour, err};
+use crate::dashes::Dashes;
+use crate::figures::{FONT, Labels, colour, err, percent_mesh};
 
 /// One test's t field.
 #[derive(Clone, Debug)]
@@ -40,6 +41,7 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
     let rows = panels.len().div_ceil(columns).max(1);
     let (width, height) = (400 * columns as u32 + 20, 300 * rows as u32);
     let mut svg = String::new();
+    let mut dashes = Dashes::default();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
@@ -66,20 +68,17 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
                 .y_label_area_size(50)
                 .build_cartesian_2d(0f64..100f64, -top..top)
                 .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(if last_row { "Repetition (%)" } else { "" })
-                .y_desc(if first_column { "SPM{t}" } else { "" })
-                .label_style((FONT, 14))
-                .axis_desc_style((FONT, 16))
-                .light_line_style(RGBColor(235, 235, 235))
-                .max_light_lines(1)
-                .x_labels(6)
-                .y_labels(7)
-                .x_label_formatter(&|v| format!("{v:.0}"))
-                .y_label_formatter(&|v| format!("{v:.0}"))
-                .draw()
-                .map_err(err)?;
+            // Each panel has its own t range, so every panel keeps its y numbers.
+            percent_mesh(
+                &mut chart,
+                Labels {
+                    x_title: last_row.then_some("Repetition (%)"),
+                    y_title: first_column.then_some("SPM{t}"),
+                    x_numbers: last_row,
+                    y_numbers: true,
+                },
+                (14, 16),
+            )?;
             if panel.t.is_empty() {
                 let note = panel.note.clone().unwrap_or_else(|| "not run".into());
                 chart
@@ -109,12 +108,12 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
                     .draw_series(std::iter::once(Polygon::new(inside, shade.mix(0.45))))
                     .map_err(err)?;
             }
-            // Solid rather than dashed: plotters writes every dash as its own element, and Typst pays for each.
+            let threshold = dashes.stand_in(RGBColor(200, 40, 40), (6, 4));
             for level in [panel.threshold, -panel.threshold] {
                 chart
                     .draw_series(LineSeries::new(
                         vec![(0.0, level), (100.0, level)],
-                        RGBColor(200, 40, 40).stroke_width(1),
+                        threshold.stroke_width(1),
                     ))
                     .map_err(err)?;
             }
@@ -141,7 +140,7 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
         }
         root.present().map_err(err)?;
     }
-    Ok(svg)
+    Ok(dashes.apply(svg))
 }
 
 #[cfg(test)]

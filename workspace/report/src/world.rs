@@ -93,8 +93,25 @@ fn describe(world: &MemoryWorld, diagnostics: &[SourceDiagnostic]) -> String {
         .join("\n")
 }
 
-/// Compiles `main` with the given in-memory files and `sys.inputs`, to PDF bytes.
-pub fn compile(
+/// Compiles `main` with the given in-memory files and `sys.inputs`, to PDF bytes. A panic in the compiler is
+/// an error here, not the end of the run.
+pub(crate) fn compile(
+    main: &str,
+    files: &[(String, Vec<u8>)],
+    inputs: &[(&str, &str)],
+    today: (i32, u8, u8),
+) -> Result<Vec<u8>, ReportError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        compile_unguarded(main, files, inputs, today)
+    }))
+    .unwrap_or_else(|_| {
+        Err(ReportError::Typst(
+            "the Typst compiler stopped unexpectedly (a panic)".into(),
+        ))
+    })
+}
+
+fn compile_unguarded(
     main: &str,
     files: &[(String, Vec<u8>)],
     inputs: &[(&str, &str)],

@@ -19,7 +19,7 @@ use crate::plan::Study;
 pub use analysis::UncertaintyRow;
 pub use frames::KEYS;
 pub use lookup::{ComparisonRow, Condition, Curve, Curves, SummaryRow};
-pub use sink::{Sink, TableOptions};
+pub use sink::{PendingTables, Sink, TableOptions};
 
 /// The whole-study tables, once every trial is in.
 pub struct StudyTables {

@@ -167,8 +167,9 @@ impl<'a> Sink<'a> {
         Ok(())
     }
 
-    /// Writes the whole-study tables (reps, summary, comparison) and closes the batched ones.
-    pub fn finish(mut self) -> PolarsResult<StudyTables> {
+    /// Closes the batched tables and computes the whole-study ones (reps, summary, comparison and the
+    /// analyses), which the returned [`PendingTables`] writes.
+    pub fn finish(mut self) -> PolarsResult<(StudyTables, PendingTables)> {
         let study = self.study;
         if self.options.samples && self.samples.is_none() {
             let df = frames::samples(study, &[])?;
@@ -185,9 +186,9 @@ impl<'a> Sink<'a> {
         {
             w.finish()?;
         }
-        let mut reps = std::mem::take(&mut self.reps).frame(study)?;
+        let reps = std::mem::take(&mut self.reps).frame(study)?;
         let trials = std::mem::take(&mut self.trials).frame(study)?;
-        let mut summary = summary_table(&reps, &trials)?;
+        let summary = summary_table(&reps, &trials)?;
         let mut tables = StudyTables {
             reps: DataFrame::empty(),
             summary: DataFrame::empty(),
@@ -220,24 +221,39 @@ impl<'a> Sink<'a> {
         if study.overload.is_some() {
             whole.push(("overload", analysis::overload(study, &tables.overload)?));
         }
-        // Each table is a file pair of its own, and encoding them is most of this step: in parallel.
-        let dir = &self.dir;
-        let (kept, rest) = rayon::join(
-            || -> PolarsResult<()> {
-                write_whole(dir, "reps", &mut reps)?;
-                write_whole(dir, "summary", &mut summary)?;
-                write_whole(dir, "comparison", &mut tables.comparison)
-            },
-            || {
-                use rayon::prelude::*;
-                whole
-                    .par_iter_mut()
-                    .try_for_each(|(name, df)| write_whole(dir, name, df))
-            },
-        );
-        kept.and(rest)?;
+        // The tables are in memory now; encoding them to files is left to the caller, to run beside the report.
+        let mut kept = vec![
+            ("reps", reps.clone()),
+            ("summary", summary.clone()),
+            ("comparison", tables.comparison.clone()),
+        ];
+        kept.append(&mut whole);
         tables.reps = reps;
         tables.summary = summary;
-        Ok(tables)
+        Ok((
+            tables,
+            PendingTables {
+                dir: self.dir.clone(),
+                tables: kept,
+            },
+        ))
+    }
+}
+
+/// The whole-study tables computed but not yet written. Dropping it writes nothing.
+#[must_use = "the tables are only written by `write`"]
+pub struct PendingTables {
+    dir: PathBuf,
+    tables: Vec<(&'static str, DataFrame)>,
+}
+
+impl PendingTables {
+    /// Writes every table, Parquet and CSV, each table on a worker of its own: encoding them is most of the cost.
+    pub fn write(mut self) -> PolarsResult<()> {
+        use rayon::prelude::*;
+        let dir = &self.dir;
+        self.tables
+            .par_iter_mut()
+            .try_for_each(|(name, df)| write_whole(dir, name, df))
     }
 }
