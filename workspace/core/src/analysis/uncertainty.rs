@@ -219,18 +219,95 @@ pub fn propagate<E>(
                 .all(|(p, f)| (p - f).abs() <= 1e-9 * size || (p.is_nan() && f.is_nan()))
     });
     out.affine = linear.is_some();
-    for k in 0..u.draws {
-        let reps = match (&linear, k) {
-            (_, 0) => first.clone(),
-            (Some((pi0, slopes)), _) => {
-                let pi = linear_parameters(&draw_subject(base, u, k));
-                unflatten(&nominal, &predict(&nominal, pi0, slopes, &pi))
+    keep(&mut out, &first, points);
+    match &linear {
+        Some((pi0, slopes)) => {
+            let affine = Affine::new(&nominal, *pi0, slopes, points);
+            for k in 1..u.draws {
+                affine.keep(&mut out, &linear_parameters(&draw_subject(base, u, k)));
             }
-            (None, _) => model(&draw_subject(base, u, k))?,
-        };
-        keep(&mut out, &reps, points);
+        }
+        None => {
+            for k in 1..u.draws {
+                keep(&mut out, &model(&draw_subject(base, u, k))?, points);
+            }
+        }
     }
     Ok(out)
+}
+
+/// An affine model's draws without each draw's torques written out. Resampling and averaging are linear, so a
+/// draw's mean curve is the nominal mean curve plus each sensitivity's mean curve times the draw's change; its
+/// peaks are found in one pass over the reps' samples, each sample summed in the order [`predict`] sums it.
+struct Affine<'a> {
+    nominal: &'a RepTorques,
+    slopes: Vec<RepTorques>,
+    pi0: [f64; 6],
+    mean: Vec<f64>,
+    mean_slopes: Vec<Vec<f64>>,
+}
+
+impl<'a> Affine<'a> {
+    fn new(nominal: &'a RepTorques, pi0: [f64; 6], slopes: &[Vec<f64>], points: usize) -> Self {
+        let slopes: Vec<RepTorques> = slopes.iter().map(|s| unflatten(nominal, s)).collect();
+        Affine {
+            mean: mean_curve(&nominal.torque, points),
+            mean_slopes: slopes
+                .iter()
+                .map(|s| mean_curve(&s.torque, points))
+                .collect(),
+            nominal,
+            slopes,
+            pi0,
+        }
+    }
+
+    fn keep(&self, out: &mut TrialDraws, pi: &[f64; 6]) {
+        let d: Vec<f64> = pi.iter().zip(&self.pi0).map(|(p, p0)| p - p0).collect();
+        let mut mean = self.mean.clone();
+        for (slope, dj) in self.mean_slopes.iter().zip(&d) {
+            for (m, s) in mean.iter_mut().zip(slope) {
+                *m += s * dj;
+            }
+        }
+        out.torque.extend(mean);
+        let peaks = |part: fn(&RepTorques) -> &Vec<Vec<f64>>| {
+            let reps = part(self.nominal);
+            let n = reps.len().max(1) as f64;
+            let mut sum = 0.0;
+            for (r, rep) in reps.iter().enumerate() {
+                let mut best: f64 = 0.0;
+                for (i, &x) in rep.iter().enumerate() {
+                    let v = self
+                        .slopes
+                        .iter()
+                        .zip(&d)
+                        .fold(x, |v, (s, dj)| v + part(s)[r][i] * dj);
+                    if v.is_finite() && v.abs() > best.abs() {
+                        best = v;
+                    }
+                }
+                sum += best;
+            }
+            sum / n
+        };
+        out.peak_torque.push(peaks(|r| &r.torque));
+        out.peak_inertial.push(peaks(|r| &r.inertial));
+    }
+}
+
+/// The mean over `reps` of each rep resampled to `points`.
+fn mean_curve(reps: &[Vec<f64>], points: usize) -> Vec<f64> {
+    let n = reps.len().max(1) as f64;
+    let mut mean = vec![0.0; points];
+    for rep in reps {
+        let last = rep.len().saturating_sub(1);
+        let curve = crate::signal::normalise::resample(rep, 0, last, points);
+        for (m, v) in mean.iter_mut().zip(curve) {
+            *m += v / n;
+        }
+    }
+    mean
 }
 
 /// The nominal linear parameters and the torques' slope along each, from one model call per parameter;
@@ -280,15 +357,7 @@ fn predict(nominal: &RepTorques, pi0: &[f64; 6], slopes: &[Vec<f64>], pi: &[f64;
 /// Adds one draw's mean curve and peaks.
 fn keep(out: &mut TrialDraws, reps: &RepTorques, points: usize) {
     let n = reps.torque.len().max(1) as f64;
-    let mut mean = vec![0.0; points];
-    for rep in &reps.torque {
-        let last = rep.len().saturating_sub(1);
-        let curve = crate::signal::normalise::resample(rep, 0, last, points);
-        for (m, v) in mean.iter_mut().zip(curve) {
-            *m += v / n;
-        }
-    }
-    out.torque.extend(mean);
+    out.torque.extend(mean_curve(&reps.torque, points));
     out.peak_torque
         .push(reps.torque.iter().map(|r| signed_peak(r)).sum::<f64>() / n);
     out.peak_inertial
@@ -480,6 +549,20 @@ mod tests {
                 .fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m });
             assert!(
                 (fast.peak_torque[k] - peak).abs() < 1e-9 * peak.abs(),
+                "draw {k}"
+            );
+            // The mean curve and the inertial peak too, against the draw's torques kept as a full call keeps them.
+            let mut one = TrialDraws::default();
+            keep(&mut one, &full, 11);
+            for (a, b) in fast.curve(k).iter().zip(&one.torque) {
+                assert!(
+                    (a - b).abs() < 1e-9 * b.abs().max(1.0),
+                    "draw {k}: {a} vs {b}"
+                );
+            }
+            let inertial = one.peak_inertial[0];
+            assert!(
+                (fast.peak_inertial[k] - inertial).abs() < 1e-9 * inertial.abs().max(1.0),
                 "draw {k}"
             );
         }
