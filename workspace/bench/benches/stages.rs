@@ -154,9 +154,10 @@ fn stages(c: &mut Criterion) {
         b.iter_batched(
             || raw.clone(),
             |mut cols| {
-                for (_, v) in &mut cols {
-                    filter.apply(v);
-                }
+                // As a trial filters them: four columns at a time, in step.
+                let mut views: Vec<&mut [f64]> =
+                    cols.iter_mut().map(|(_, v)| v.as_mut_slice()).collect();
+                filter.apply_columns(&mut views);
                 cols
             },
             criterion::BatchSize::SmallInput,

@@ -382,9 +382,12 @@ pub fn run<'p>(
         }
     };
     let filter = LowPass::new(study.processing.filter_order, cutoff_hz, rate);
-    for (_, values) in &mut markers.columns {
-        filter.apply(values);
-    }
+    let mut columns: Vec<&mut [f64]> = markers
+        .columns
+        .iter_mut()
+        .map(|(_, v)| v.as_mut_slice())
+        .collect();
+    filter.apply_columns(&mut columns);
     let missing_frame: Vec<bool> = (0..frames)
         .map(|i| markers.columns.iter().any(|(_, v)| !v[i].is_finite()))
         .collect();

@@ -28,6 +28,28 @@ impl Section {
     }
 }
 
+/// Lanes filtered in step by [`LowPass::apply_columns`].
+const LANES: usize = 4;
+
+impl Section {
+    /// [`Section::run`] on four signals at once, each lane computed exactly as `run` computes it.
+    fn run_lanes(&self, x: &mut [[f64; LANES]]) {
+        let Some(&x0) = x.first() else { return };
+        let mut z1 = x0.map(|v| (1.0 - self.b[0]) * v);
+        let mut z2 = x0.map(|v| (self.b[2] - self.a[1]) * v);
+        for v in x.iter_mut() {
+            let input = *v;
+            let mut y = [0.0; LANES];
+            for l in 0..LANES {
+                y[l] = self.b[0] * input[l] + z1[l];
+                z1[l] = self.b[1] * input[l] - self.a[0] * y[l] + z2[l];
+                z2[l] = self.b[2] * input[l] - self.a[1] * y[l];
+            }
+            *v = y;
+        }
+    }
+}
+
 /// Per-pass Butterworth low-pass as biquad sections (and a first-order one for odd orders).
 fn design(per_pass_order: u32, cutoff_hz: f64, rate_hz: f64) -> Vec<Section> {
     let k = (PI * cutoff_hz / rate_hz).tan();
@@ -92,6 +114,64 @@ impl LowPass {
         }
     }
 
+    /// [`LowPass::apply`] on every column, with the same result to the bit. A column's recursion waits on each of
+    /// its samples in turn and leaves the processor's arithmetic units idle, so columns without gaps and of one
+    /// length go through four at a time, in step; the rest one by one.
+    pub fn apply_columns(&self, columns: &mut [&mut [f64]]) {
+        let (mut whole, rest): (Vec<&mut &mut [f64]>, Vec<&mut &mut [f64]>) = columns
+            .iter_mut()
+            .partition(|c| c.len() >= 4 && c.iter().all(|v| v.is_finite()));
+        for c in rest {
+            self.apply(c);
+        }
+        whole.sort_by_key(|c| c.len());
+        let mut i = 0;
+        while i < whole.len() {
+            let n = whole[i].len();
+            let same = whole[i..].iter().take_while(|c| c.len() == n).count();
+            let mut k = i;
+            while k + LANES <= i + same {
+                self.apply_lanes(&mut whole[k..k + LANES]);
+                k += LANES;
+            }
+            for c in &mut whole[k..i + same] {
+                self.apply_run(c);
+            }
+            i += same;
+        }
+    }
+
+    /// [`LowPass::apply_run`] on `LANES` whole columns of one length.
+    fn apply_lanes(&self, columns: &mut [&mut &mut [f64]]) {
+        let n = columns[0].len();
+        let pad = self.pad.min(n - 1);
+        let lane = |i: usize| -> [f64; LANES] { std::array::from_fn(|l| columns[l][i]) };
+        let mut buf: Vec<[f64; LANES]> = Vec::with_capacity(n + 2 * pad);
+        let (first, last) = (lane(0), lane(n - 1));
+        buf.extend((1..=pad).rev().map(|k| {
+            let x = lane(k);
+            std::array::from_fn(|l| 2.0 * first[l] - x[l])
+        }));
+        buf.extend((0..n).map(lane));
+        buf.extend((1..=pad).map(|k| {
+            let x = lane(n - 1 - k);
+            std::array::from_fn(|l| 2.0 * last[l] - x[l])
+        }));
+        for s in &self.sections {
+            s.run_lanes(&mut buf);
+        }
+        buf.reverse();
+        for s in &self.sections {
+            s.run_lanes(&mut buf);
+        }
+        buf.reverse();
+        for (l, column) in columns.iter_mut().enumerate() {
+            for (v, b) in column.iter_mut().zip(&buf[pad..pad + n]) {
+                *v = b[l];
+            }
+        }
+    }
+
     fn apply_run(&self, x: &mut [f64]) {
         let n = x.len();
         if n < 4 {
@@ -127,6 +207,45 @@ mod tests {
         LowPass::new(order, cutoff, rate).apply(&mut x);
         let middle = &x[1000..3000];
         middle.iter().map(|v| v.abs()).fold(0.0, f64::max)
+    }
+
+    /// Columns in step give what each column alone gives, to the bit: whole columns of two lengths (a group of
+    /// four and a remainder), one with a gap and one too short to filter.
+    #[test]
+    fn columns_in_step_match_each_column_alone_bit_for_bit() {
+        let signal = |phase: f64, n: usize| -> Vec<f64> {
+            (0..n)
+                .map(|i| (i as f64 * 0.07 + phase).sin() + 0.1 * (i as f64 * 1.3 + phase).cos())
+                .collect()
+        };
+        let mut columns: Vec<Vec<f64>> = (0..7).map(|k| signal(k as f64, 300)).collect();
+        columns.push(signal(9.0, 120));
+        columns.push(signal(10.0, 120));
+        let mut gap = signal(11.0, 300);
+        gap[100..105].fill(f64::NAN);
+        columns.push(gap);
+        columns.push(vec![1.0, 2.0, 3.0]);
+        for order in [2, 4, 6] {
+            let filter = LowPass::new(order, 6.0, 100.0);
+            let mut alone = columns.clone();
+            for c in &mut alone {
+                filter.apply(c);
+            }
+            let mut together = columns.clone();
+            let mut views: Vec<&mut [f64]> =
+                together.iter_mut().map(|c| c.as_mut_slice()).collect();
+            filter.apply_columns(&mut views);
+            for (a, t) in alone.iter().zip(&together) {
+                assert_eq!(a.len(), t.len());
+                for (x, y) in a.iter().zip(t) {
+                    assert!(
+                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                        "{x} vs {y}"
+                    );
+                }
+            }
+            assert_ne!(together[0], columns[0], "the columns were filtered");
+        }
     }
 
     #[test]
