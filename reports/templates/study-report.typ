@@ -112,6 +112,9 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 *Corrections to the paper.* The paper's Eqs 3-4 are right, but its text calls $Q_u$ "the moment at the upper arm": read as the shoulder torque it is 36 % low (9.49 vs 14.92 N·m for the male 1 kg lateral raise at 90°); the shoulder torque is $Q_u + Q_f$. Its Eqs 5-12 print the gravity terms with the wrong sign (Eqs 7, 9), count the parallel-axis part of the inertias twice, write $m_2 l_(G 2)^2$ where the gravity term needs $m_2 l_(G 2)$, give the K1 spring's potential in place of its torque, and place K3 so that it alone would resist like an 8.4 kg dumbbell at the zero setting; this report uses the corrected model throughout. The female forearm mass of Table 2 (0.63 kg) is used as printed, although de Leva's 1.38 % of 60 kg is 0.83 kg.
 
+// Typst lays out the runs between page breaks in parallel, so the long sections start on a page of their own:
+// two cores then share the layout.
+#pagebreak(weak: true)
 = Results
 #for f in data.figures.filter(f => f.section == "results") {
   figure(image(f.file, width: f.width_pct * 1%), caption: f.caption)
@@ -150,9 +153,6 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 *Recovery from markers.* The simulated capture also reports the noise-free angles it generated. The driven-joint torque computed through the whole pipeline differs from the torque of those noise-free angles by #num(data.recovery.mean_pct, digits: 2) % of peak (RMS over the used reps, mean over trials); the worst trial, #raw(if data.recovery.worst_trial == none { "–" } else { data.recovery.worst_trial }), is at #num(data.recovery.max_pct, digits: 2) %.
 
-// Typst lays out the runs between page breaks in parallel, so the long sections start on a page of their own:
-// two cores then share the layout.
-#pagebreak(weak: true)
 = Statistics of the curves
 *SPM{t}.* Each device's driven-joint torque curve is compared with the #lower(data.spm.reference)'s over the whole normalised repetition by statistical parametric mapping (Pataky 2012): a t value at every point, the field's smoothness (FWHM) estimated from the normalised residuals (Kiebel et al. 1999), and the critical threshold $t^*$ above which a t field this smooth rises with probability α = #data.spm.alpha anywhere, two-tailed (random field theory, Worsley et al. 1996). Runs of points beyond $plus.minus t^*$ are clusters; each cluster's p value is that of its extent under Cao's (1999) law for t fields, which is more conservative for large clusters than the Gaussian-shaped law spm1d uses. $t > 0$ where the device's torque is the larger. *Across subjects* the test is paired, on each subject's mean curve, and needs at least #data.spm.min_subjects subjects (`statistics.spm.min_subjects`). *Within a subject* the used reps with the device are compared with those with the #lower(data.spm.reference) by the two-sample test (reps of two devices are not pairs); such a result describes that subject's reps only.
 
@@ -206,6 +206,7 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 #if data.uncertainty != none {
   let u = data.uncertainty
   [
+#pagebreak(weak: true)
 = Anthropometric uncertainty
 The segment masses, centre-of-mass ratios and radii of gyration are regression estimates, not measurements. Each of #u.draws Monte Carlo draws (seed #u.seed) scales every one of them by $1 + "CV" dot z$, $z$ standard normal truncated at ±3, with CVs of #num(u.cv_mass_pct, digits: 0) % (mass), #num(u.cv_com_pct, digits: 0) % (centre of mass) and #num(u.cv_gyration_pct, digits: 0) % (radius of gyration); the segment lengths are measured and stay. de Leva (1996) publishes means only, so the CVs are the protocol's. Only the model step repeats: each draw sends the used reps' filtered kinematics to the model plugin again. A subject's draws are the same in every trial, so each device is compared with the #lower(data.spm.reference) draw by draw, under the same uncertain arm. A difference _survives_ when the central #num(u.interval_pct, digits: 0) % of its draws excludes zero. #u.method
 
