@@ -87,18 +87,48 @@ pub fn render_json(
         .map(|(name, svg)| {
             let rel = format!("figures/{name}.svg");
             let files = [(rel.clone(), svg.clone().into_bytes())];
-            world::compile(FIGURE_PAGE, &files, &[("figure", &rel)], today)
+            world::compile(FIGURE_PAGE, None, &files, &[("figure", &rel)], today)
         })
         .collect();
     let mut files = vec![("data.json".to_string(), json.as_bytes().to_vec())];
-    for (path, single) in pdf_paths.into_iter().zip(singles) {
-        let pdf = single?;
+    for ((path, single), (name, _)) in pdf_paths.into_iter().zip(singles).zip(figures) {
+        // Said as the figure's error: the report was not compiled yet.
+        let pdf = single.map_err(|e| ReportError::Figure {
+            name: name.clone(),
+            message: match e {
+                ReportError::Typst(m) => m,
+                other => other.to_string(),
+            },
+        })?;
         std::fs::write(dir.join(&path), &pdf).map_err(io(&dir.join(&path)))?;
         files.push((path, pdf));
     }
-    let report = world::compile(TEMPLATE, &files, &[], today);
+    let report = world::compile(TEMPLATE, Some("report.typ"), &files, &[], today);
     std::fs::write(dir.join("data.json"), json).map_err(io(&dir.join("data.json")))?;
     std::fs::write(dir.join("report.typ"), TEMPLATE).map_err(io(&dir.join("report.typ")))?;
     std::fs::write(dir.join("report.pdf"), report?).map_err(io(&dir.join("report.pdf")))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A figure Typst cannot read fails as that figure, before any report is written.
+    #[test]
+    fn a_broken_figure_is_named_and_no_report_is_written() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let figures = vec![("fig-broken".to_string(), "<svg not closed".to_string())];
+        let err = render_json(dir.path(), "{}", (2026, 12, 13), &figures).expect_err("broken");
+        match err {
+            ReportError::Figure { name, message } => {
+                assert_eq!(name, "fig-broken");
+                assert!(!message.is_empty());
+                assert!(!message.contains("report.typ"), "{message}");
+            }
+            other => panic!("expected a figure error, got {other}"),
+        }
+        assert!(!dir.path().join("report.pdf").exists());
+        assert!(!dir.path().join("figures/fig-broken.pdf").exists());
+    }
 }

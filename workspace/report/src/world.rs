@@ -19,6 +19,8 @@ struct MemoryWorld {
     library: LazyHash<Library>,
     fonts: &'static FontStore,
     main: Source,
+    /// The main file's name in error messages, or `None` for a source the user never sees (a figure's page).
+    main_name: Option<&'static str>,
     files: HashMap<FileId, Bytes>,
     today: Datetime,
 }
@@ -80,11 +82,12 @@ fn describe(world: &MemoryWorld, diagnostics: &[SourceDiagnostic]) -> String {
         .map(|d| {
             let place = world
                 .range(d.span)
-                .map(|r| {
+                .zip(world.main_name)
+                .map(|(r, name)| {
                     let text = world.main.text();
                     let start = r.start.min(text.len());
                     let line = text[..start].matches('\n').count() + 1;
-                    format!(" (report.typ, line {line})")
+                    format!(" ({name}, line {line})")
                 })
                 .unwrap_or_default();
             format!("  {}{place}", d.message)
@@ -93,16 +96,17 @@ fn describe(world: &MemoryWorld, diagnostics: &[SourceDiagnostic]) -> String {
         .join("\n")
 }
 
-/// Compiles `main` with the given in-memory files and `sys.inputs`, to PDF bytes. A panic in the compiler is
-/// an error here, not the end of the run.
+/// Compiles `main` (named `main_name` in its errors, or not located in them) with the given in-memory files and
+/// `sys.inputs`, to PDF bytes. A panic in the compiler is an error here, not the end of the run.
 pub(crate) fn compile(
     main: &str,
+    main_name: Option<&'static str>,
     files: &[(String, Vec<u8>)],
     inputs: &[(&str, &str)],
     today: (i32, u8, u8),
 ) -> Result<Vec<u8>, ReportError> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        compile_unguarded(main, files, inputs, today)
+        compile_unguarded(main, main_name, files, inputs, today)
     }))
     .unwrap_or_else(|_| {
         Err(ReportError::Typst(
@@ -113,6 +117,7 @@ pub(crate) fn compile(
 
 fn compile_unguarded(
     main: &str,
+    main_name: Option<&'static str>,
     files: &[(String, Vec<u8>)],
     inputs: &[(&str, &str)],
     today: (i32, u8, u8),
@@ -130,7 +135,11 @@ fn compile_unguarded(
     let world = MemoryWorld {
         library: LazyHash::new(Library::builder().with_inputs(dict).build()),
         fonts: fonts(),
-        main: Source::new(file_id("/report.typ")?, main.to_string()),
+        main: Source::new(
+            file_id(&format!("/{}", main_name.unwrap_or("page.typ")))?,
+            main.to_string(),
+        ),
+        main_name,
         files: map,
         today,
     };
