@@ -73,7 +73,7 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
     align: (left, left, right, left, right, right, right, right, right, left),
     table.header[Subject][Sex][Body mass (kg)][Segment][Length (mm)][Mass (kg)][COM ratio][Gyration ratio][$I_"cm"$ (kg·m²)][Source],
     ..data.subjects.map(s => (
-      (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), if s.defaulted.len() == 0 [given] else if s.defaulted.len() == 6 [de Leva (1996)] else [#s.defaulted.join(", ") from de Leva (1996)]),
+      (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), if s.defaulted.len() == 0 [given] else if s.defaulted.len() == 6 /* every mass and ratio of both segments: all a protocol can leave out */ [de Leva (1996)] else [#s.defaulted.join(", ") from de Leva (1996)]),
       ([], [], [], "forearm", num(s.forearm.length_mm, digits: 0), num(s.forearm.mass_kg), num(s.forearm.com_ratio, digits: 4), num(s.forearm.gyration_ratio, digits: 3), num(s.forearm.inertia_kg_m2, digits: 5), []),
     )).flatten(),
   ),

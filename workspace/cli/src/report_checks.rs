@@ -142,8 +142,8 @@ pub fn uncertainty(
                         percent: c.percent.clone(),
                         mean: c.torque_mean.clone(),
                         sd: Vec::new(),
-                        // Colour tells the devices apart; a dashed line would be drawn dash by dash, each
-                        // an element Typst converts, for a figure of a dozen panels.
+                        // Colour tells the devices apart: over a dozen panels, with their bands, dashes
+                        // would be harder to read than colours.
                         colour: di,
                         style: 0,
                         band: Some(Band {

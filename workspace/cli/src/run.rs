@@ -416,7 +416,7 @@ impl Context<'_> {
             .collect();
         let (tables, pending) = sink
             .finish()
-            .map_err(|e| failed("computing the tables", &e))?;
+            .map_err(|e| failed("finishing the tables", &e))?;
         self.timings.mark("reps, summary and comparison tables");
         let mut manifest = self.manifest(prints, keys, &tally, outputs_key)?;
         let failed_count = failures.len();
@@ -425,10 +425,12 @@ impl Context<'_> {
             || pending.write(),
             || self.report(&outcomes, &tables, &manifest, failures, staged.dir()),
         );
+        // Mapped first, so that its error is said even when the report's is the one returned.
+        let written = written.map_err(|e| failed("writing the tables", &e));
         reported?;
-        written.map_err(|e| failed("writing the tables", &e))?;
+        written?;
         self.timings
-            .mark("the whole-study tables written (beside the report)");
+            .mark("the tables' writing, for as long as it outlasted the report");
         manifest.outputs =
             manifest::list_outputs(staged.dir()).map_err(|e| failed("listing the outputs", &e))?;
         let manifest_path = staged.dir().join(manifest::FILE);

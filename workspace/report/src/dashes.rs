@@ -1,7 +1,7 @@
 //! Dashed lines as one SVG element each. plotters draws a dashed series dash by dash, a polyline per dash: a
 //! curve of a hundred points became a few hundred elements, each of which Typst parses, lays out and converts
-//! to PDF, twice (in the report and in the figure's own PDF). So a dashed line is drawn solid in a stand-in
-//! colour, and [`Dashes::apply`] then gives every element of that colour its real one and an SVG dash pattern.
+//! to PDF. So a dashed line is drawn solid in a stand-in colour, and [`Dashes::apply`] then gives every element
+//! of that colour its real one and an SVG dash pattern.
 
 use plotters::style::RGBColor;
 
@@ -18,14 +18,15 @@ fn hex(c: RGBColor) -> String {
 impl Dashes {
     /// The colour to draw a line of `real` colour in, to be dashed `pattern` by [`Dashes::apply`].
     ///
-    /// A stand-in differs from its real colour by a few units of blue, so that it is never a colour the
-    /// figure draws with on purpose, and from every other stand-in.
+    /// A stand-in differs from its real colour by a few units of blue, and from every colour registered here,
+    /// stand-in or real. It must not be a colour the figure also draws solid: this crate's figures draw the
+    /// palette's colours, black and a few greys, none of them within a few units of blue of another.
     pub(crate) fn stand_in(&mut self, real: RGBColor, pattern: (u32, u32)) -> RGBColor {
         if let Some((s, ..)) = self.marks.iter().find(|m| m.1 == real && m.2 == pattern) {
             return *s;
         }
         let taken = |c: RGBColor, marks: &[(RGBColor, RGBColor, (u32, u32))]| {
-            marks.iter().any(|m| m.0 == c || m.1 == c)
+            c == real || marks.iter().any(|m| m.0 == c || m.1 == c)
         };
         let stand_in = (1u8..=255)
             .map(|k| RGBColor(real.0, real.1, real.2 ^ k))

@@ -239,7 +239,8 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
                 .y_label_area_size(58)
                 .build_cartesian_2d(0f64..100f64, y0..y1)
                 .map_err(err)?;
-            let (first_column, last_row) = (i % columns == 0, i / columns == rows - 1);
+            // "Last row" is the lowest panel of each column: a short last row leaves the panels above it at the bottom.
+            let (first_column, last_row) = (i % columns == 0, i + columns >= panels.len());
             percent_mesh(
                 &mut chart,
                 Labels {

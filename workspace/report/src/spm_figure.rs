@@ -52,7 +52,8 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
             .enumerate()
         {
             // Axis titles on the outer panels only: Typst shapes every text of the SVG.
-            let (first_column, last_row) = (i % columns == 0, i / columns == rows - 1);
+            // "Last row" is the lowest panel of each column: a short last row leaves the panels above it at the bottom.
+            let (first_column, last_row) = (i % columns == 0, i + columns >= panels.len());
             let top = panel
                 .t
                 .iter()
