@@ -5,7 +5,7 @@
 //! per trial, the key it was last computed with and whether it failed, which is how `plan` tells a stale trial
 //! from a processed one and says what changed. Every file is written whole and renamed into place, so a run
 //! killed at any moment leaves each entry either complete or absent, and a shard on another node can write its
-//! trials beside the others without coordination.
+//! trials beside the others without coordination. An entry that already holds the same bytes is left alone.
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::fingerprint::{TrialKey, sha256_bytes};
-use crate::output::write_atomic;
+use crate::output::write_atomic_if_changed;
 use crate::trial::TrialOutcome;
 
 /// The first bytes of a result file; a file that does not start so, or is shorter than it says, is not used.
@@ -113,7 +113,9 @@ impl Cache {
         bytes.extend_from_slice(MAGIC);
         bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         bytes.extend_from_slice(&payload);
-        write_atomic(&path, &bytes).map_err(failed(&path))
+        write_atomic_if_changed(&path, &bytes)
+            .map(drop)
+            .map_err(failed(&path))
     }
 
     pub fn record(&self, record: &TrialRecord) -> Result<(), CacheError> {
@@ -122,7 +124,9 @@ impl Cache {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        write_atomic(&path, &text).map_err(failed(&path))
+        write_atomic_if_changed(&path, &text)
+            .map(drop)
+            .map_err(failed(&path))
     }
 
     /// The last record of a trial, if it was ever computed here.

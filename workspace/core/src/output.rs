@@ -63,6 +63,18 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written
 }
 
+/// [`write_atomic`], unless `path` already holds exactly `bytes`; says whether it wrote. A rerun that
+/// recomputes what it had (`--force`) then leaves the file alone: replacing a file by renaming over it makes
+/// ext4 flush the new one to disk at once (its `auto_da_alloc`), which cost more than the trial it stored.
+pub fn write_atomic_if_changed(path: &Path, bytes: &[u8]) -> std::io::Result<bool> {
+    let unchanged = std::fs::metadata(path).is_ok_and(|m| m.len() == bytes.len() as u64)
+        && std::fs::read(path).is_ok_and(|old| old == bytes);
+    if unchanged {
+        return Ok(false);
+    }
+    write_atomic(path, bytes).map(|()| true)
+}
+
 /// Swaps two paths in one step where the system can (Linux `renameat2(RENAME_EXCHANGE)`); `Ok(false)` when
 /// it cannot, and the caller falls back to two renames.
 #[cfg(target_os = "linux")]
@@ -274,6 +286,20 @@ mod tests {
         write_atomic(&path, b"old").expect("write");
         write_atomic(&path, b"new").expect("write");
         assert_eq!(std::fs::read(&path).expect("read"), b"new");
+        assert_eq!(std::fs::read_dir(root.path()).expect("list").count(), 1);
+    }
+
+    #[test]
+    fn the_same_bytes_are_not_written_again() {
+        let root = tempfile::tempdir().expect("tempdir");
+        let path = root.path().join("entry.bin");
+        assert!(write_atomic_if_changed(&path, b"one").expect("write"));
+        assert!(!write_atomic_if_changed(&path, b"one").expect("write"));
+        // Same length, other bytes; then another length.
+        assert!(write_atomic_if_changed(&path, b"two").expect("write"));
+        assert_eq!(std::fs::read(&path).expect("read"), b"two");
+        assert!(write_atomic_if_changed(&path, b"three").expect("write"));
+        assert_eq!(std::fs::read(&path).expect("read"), b"three");
         assert_eq!(std::fs::read_dir(root.path()).expect("list").count(), 1);
     }
 }

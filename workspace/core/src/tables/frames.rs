@@ -229,26 +229,38 @@ pub const CURVE_MEASURES: [(&str, &str, &str); 5] = [
 /// aggregates exactly what the whole study would.
 ///
 /// The rows are grouped on one integer per trial and point, and the trial's keys are put back after: grouping
-/// on the text keys themselves cost most of the time a batch spent in the tables.
+/// on the text keys themselves cost most of the time a batch spent in the tables. The rows are laid out point
+/// by point, each point's reps together, so that the integer counts up and polars, told so, groups by slicing
+/// where it would otherwise hash every row, which then took most of that time.
 pub fn curves(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFrame> {
     let points = study.processing.normalise_points;
     let mut point = Vec::new();
     let mut measures: [Vec<f64>; 5] = Default::default();
     for o in outcomes {
-        for c in &o.curves {
-            point.extend((0..points).map(|k| (o.trial * points + k) as u64));
-            for (all, one) in measures.iter_mut().zip([
-                &c.angle_deg,
-                &c.torque,
-                &c.inertial,
-                &c.gravity,
-                &c.spring,
-            ]) {
-                all.extend_from_slice(one);
+        for k in 0..points {
+            point.extend(std::iter::repeat_n(
+                (o.trial * points + k) as u64,
+                o.curves.len(),
+            ));
+            for c in &o.curves {
+                for (all, one) in measures.iter_mut().zip([
+                    &c.angle_deg,
+                    &c.torque,
+                    &c.inertial,
+                    &c.gravity,
+                    &c.spring,
+                ]) {
+                    all.push(one.get(k).copied().unwrap_or(f64::NAN));
+                }
             }
         }
     }
-    let mut columns = vec![Column::new("point".into(), point)];
+    let ascending = point.is_sorted();
+    let mut point = Column::new("point".into(), point);
+    if ascending {
+        point.set_sorted_flag(polars::series::IsSorted::Ascending);
+    }
+    let mut columns = vec![point];
     for ((name, _, _), values) in CURVE_MEASURES.iter().zip(measures) {
         columns.push(Column::new((*name).into(), values));
     }
