@@ -8,7 +8,7 @@
 
 use nalgebra::{Matrix2, Vector2};
 
-use crate::geometry::{across, along};
+use crate::geometry::Pose;
 
 /// What a point or body is fixed to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -141,36 +141,43 @@ impl Chain {
     }
 
     pub fn position(&self, p: &Point, q: &Vector2<f64>) -> Vector2<f64> {
+        self.position_at(p, &Pose::of(q))
+    }
+
+    fn position_at(&self, p: &Point, pose: &Pose) -> Vector2<f64> {
         match p.frame {
             Frame::Ground => Vector2::new(p.along, p.across),
-            Frame::Upper => p.along * along(q[0]) + p.across * across(q[0]),
+            Frame::Upper => p.along * pose.along[0] + p.across * pose.across[0],
             Frame::Fore => {
-                self.upper_length * along(q[0]) + p.along * along(q[1]) + p.across * across(q[1])
+                self.upper_length * pose.along[0]
+                    + p.along * pose.along[1]
+                    + p.across * pose.across[1]
             }
         }
     }
 
     /// ∂p/∂θ, one column per coordinate.
     pub fn jacobian(&self, p: &Point, q: &Vector2<f64>) -> Matrix2<f64> {
-        let local = |theta: f64| p.along * across(theta) - p.across * along(theta);
+        self.jacobian_at(p, &Pose::of(q))
+    }
+
+    fn jacobian_at(&self, p: &Point, pose: &Pose) -> Matrix2<f64> {
+        let local = |k: usize| p.along * pose.across[k] - p.across * pose.along[k];
         match p.frame {
             Frame::Ground => Matrix2::zeros(),
-            Frame::Upper => Matrix2::from_columns(&[local(q[0]), Vector2::zeros()]),
-            Frame::Fore => Matrix2::from_columns(&[self.upper_length * across(q[0]), local(q[1])]),
+            Frame::Upper => Matrix2::from_columns(&[local(0), Vector2::zeros()]),
+            Frame::Fore => Matrix2::from_columns(&[self.upper_length * pose.across[0], local(1)]),
         }
     }
 
     /// J̇ θ̇: the point's acceleration when θ̈ = 0.
-    fn bias_acceleration(&self, p: &Point, q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
-        let centripetal = |theta: f64, rate: f64| {
-            -(rate * rate) * (p.along * along(theta) + p.across * across(theta))
-        };
+    fn bias_acceleration(&self, p: &Point, pose: &Pose, qd: &Vector2<f64>) -> Vector2<f64> {
+        let centripetal =
+            |k: usize| -(qd[k] * qd[k]) * (p.along * pose.along[k] + p.across * pose.across[k]);
         match p.frame {
             Frame::Ground => Vector2::zeros(),
-            Frame::Upper => centripetal(q[0], qd[0]),
-            Frame::Fore => {
-                -(qd[0] * qd[0]) * self.upper_length * along(q[0]) + centripetal(q[1], qd[1])
-            }
+            Frame::Upper => centripetal(0),
+            Frame::Fore => -(qd[0] * qd[0]) * self.upper_length * pose.along[0] + centripetal(1),
         }
     }
 
@@ -183,56 +190,85 @@ impl Chain {
     }
 
     pub fn mass_matrix(&self, q: &Vector2<f64>) -> Matrix2<f64> {
-        let mut m = Matrix2::zeros();
+        self.mass_matrix_at(&Pose::of(q))
+    }
+
+    fn mass_matrix_at(&self, pose: &Pose) -> Matrix2<f64> {
+        // The three distinct entries of the symmetric M, summed in locals: accumulated in a matrix indexed
+        // by the body's frame, they went through memory on every body.
+        let (mut uu, mut uf, mut ff) = (0.0, 0.0, 0.0);
         for body in &self.bodies {
-            let j = self.jacobian(&body.com, q);
-            m += body.mass * j.transpose() * j;
-            if let Some(k) = Self::rotation_index(body.com.frame) {
-                m[(k, k)] += body.inertia;
+            let j = self.jacobian_at(&body.com, pose);
+            let (ju, jf) = (j.column(0), j.column(1));
+            uu += body.mass * ju.dot(&ju);
+            uf += body.mass * ju.dot(&jf);
+            ff += body.mass * jf.dot(&jf);
+            match Self::rotation_index(body.com.frame) {
+                Some(0) => uu += body.inertia,
+                Some(_) => ff += body.inertia,
+                None => {}
             }
         }
-        m
+        Matrix2::new(uu, uf, uf, ff)
     }
 
     pub fn velocity_terms(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
+        self.velocity_terms_at(&Pose::of(q), qd)
+    }
+
+    fn velocity_terms_at(&self, pose: &Pose, qd: &Vector2<f64>) -> Vector2<f64> {
         self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
-            let j = self.jacobian(&body.com, q);
-            acc + body.mass * j.transpose() * self.bias_acceleration(&body.com, q, qd)
+            let j = self.jacobian_at(&body.com, pose);
+            acc + body.mass * j.transpose() * self.bias_acceleration(&body.com, pose, qd)
         })
     }
 
     pub fn gravity_forces(&self, q: &Vector2<f64>) -> Vector2<f64> {
+        self.gravity_forces_at(&Pose::of(q))
+    }
+
+    fn gravity_forces_at(&self, pose: &Pose) -> Vector2<f64> {
         let up = Vector2::new(0.0, self.gravity);
         self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
-            acc + body.mass * self.jacobian(&body.com, q).transpose() * up
+            acc + body.mass * self.jacobian_at(&body.com, pose).transpose() * up
         })
     }
 
     /// ∂V/∂θ of one spring.
     pub fn spring_force(&self, spring: &Spring, q: &Vector2<f64>) -> Vector2<f64> {
-        let stretch = self.position(&spring.b, q) - self.position(&spring.a, q);
-        let dj = self.jacobian(&spring.b, q) - self.jacobian(&spring.a, q);
+        self.spring_force_at(spring, &Pose::of(q))
+    }
+
+    fn spring_force_at(&self, spring: &Spring, pose: &Pose) -> Vector2<f64> {
+        let stretch = self.position_at(&spring.b, pose) - self.position_at(&spring.a, pose);
+        let dj = self.jacobian_at(&spring.b, pose) - self.jacobian_at(&spring.a, pose);
         spring.stiffness * dj.transpose() * stretch
     }
 
     pub fn spring_forces(&self, q: &Vector2<f64>) -> Vector2<f64> {
-        self.springs
-            .iter()
-            .fold(Vector2::zeros(), |acc, s| acc + self.spring_force(s, q))
+        self.spring_forces_at(&Pose::of(q))
+    }
+
+    fn spring_forces_at(&self, pose: &Pose) -> Vector2<f64> {
+        self.springs.iter().fold(Vector2::zeros(), |acc, s| {
+            acc + self.spring_force_at(s, pose)
+        })
     }
 
     /// Gravity plus spring potential energy, J (gravity zero at the shoulder's height).
     pub fn potential(&self, q: &Vector2<f64>) -> f64 {
+        let pose = Pose::of(q);
         let gravity: f64 = self
             .bodies
             .iter()
-            .map(|b| b.mass * self.gravity * self.position(&b.com, q)[1])
+            .map(|b| b.mass * self.gravity * self.position_at(&b.com, &pose)[1])
             .sum();
         let springs: f64 = self
             .springs
             .iter()
             .map(|s| {
-                0.5 * s.stiffness * (self.position(&s.b, q) - self.position(&s.a, q)).norm_squared()
+                0.5 * s.stiffness
+                    * (self.position_at(&s.b, &pose) - self.position_at(&s.a, &pose)).norm_squared()
             })
             .sum();
         gravity + springs
@@ -249,10 +285,11 @@ impl Chain {
         qd: &Vector2<f64>,
         qdd: &Vector2<f64>,
     ) -> ForceParts {
+        let pose = Pose::of(q);
         ForceParts {
-            inertial: self.mass_matrix(q) * qdd + self.velocity_terms(q, qd),
-            gravity: self.gravity_forces(q),
-            spring: self.spring_forces(q),
+            inertial: self.mass_matrix_at(&pose) * qdd + self.velocity_terms_at(&pose, qd),
+            gravity: self.gravity_forces_at(&pose),
+            spring: self.spring_forces_at(&pose),
         }
     }
 
