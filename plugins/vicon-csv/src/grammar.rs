@@ -75,10 +75,32 @@ impl<'a> Iterator for Cells<'a> {
     }
 }
 
+/// A plain decimal as read: its digits as a signed integer, exact as a double, and how many of them follow the
+/// point. The division that makes it a number is left to the caller, who may fold a unit into it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Decimal {
+    digits: f64,
+    after_point: usize,
+}
+
+impl Decimal {
+    /// The double nearest to the decimal: an exact integer over an exact power of ten, one IEEE division.
+    pub(crate) fn value(self) -> f64 {
+        self.digits / POW10[self.after_point]
+    }
+
+    /// The double nearest to the decimal divided by 10^`e`, `e` at most 3 (millimetres to metres), in the
+    /// same one division: 10^(after point + e) is still exact. Dividing the value by 1000 after would round
+    /// twice, and wait on a second division.
+    pub(crate) fn over_power_of_ten(self, e: usize) -> f64 {
+        self.digits / POW10[self.after_point + e]
+    }
+}
+
 impl Cells<'_> {
-    /// The next cell as a number when it is a plain decimal ([`plain_cell`]), read in the same pass that finds
-    /// its end; `None` leaves the cell, whatever it is, for [`Iterator::next`] and [`value`].
-    pub(crate) fn next_plain(&mut self) -> Option<f64> {
+    /// The next cell when it is a plain decimal ([`plain_cell`]), read in the same pass that finds its end;
+    /// `None` leaves the cell, whatever it is, for [`Iterator::next`] and [`value`].
+    pub(crate) fn next_plain(&mut self) -> Option<Decimal> {
         let rest = self.rest?;
         let (v, end) = plain_cell(rest.as_bytes(), self.delimiter)?;
         // `end` is at the ASCII delimiter or the end of the line, a character boundary either way.
@@ -142,7 +164,7 @@ pub(crate) fn value(cell: &str, decimal_comma: bool) -> Result<Option<f64>, ()> 
 }
 
 /// Exact powers of ten: every one up to 1e22 is a double.
-const POW10: [f64; 23] = [
+pub(crate) const POW10: [f64; 23] = [
     1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
     1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
 ];
@@ -218,11 +240,11 @@ fn spell(values: u64, n: u32) -> u64 {
 const POW10_INT: [u64; 8] = [1, 10, 100, 1_000, 10_000, 100_000, 1_000_000, 10_000_000];
 
 /// A data cell at the start of `bytes` that is a plain decimal, `-123.4567`, ending at `delimiter` or at the
-/// end of the line: its value and where it ends. It reads what [`plain_decimal`] reads, with at most 7 digits
-/// either side of the point so that each side fits in one word, and the value is the same double: the same
-/// integer divided by the same power of ten. Anything else, a gap included, is `None`, for the general path.
+/// end of the line: the decimal and where it ends. It reads what [`plain_decimal`] reads, with at most 7 digits
+/// either side of the point so that each side fits in one word, and its [`Decimal::value`] is the same double:
+/// the same integer divided by the same power of ten. Anything else, a gap included, is `None`, for the general path.
 /// The 16 bytes are read at once, so where the cell ends waits on one load, not on one per part.
-pub(crate) fn plain_cell(bytes: &[u8], delimiter: u8) -> Option<(f64, usize)> {
+pub(crate) fn plain_cell(bytes: &[u8], delimiter: u8) -> Option<(Decimal, usize)> {
     let text = window(bytes);
     let values = text ^ (ONES * u128::from(b'0'));
     let first = text as u8;
@@ -258,8 +280,12 @@ pub(crate) fn plain_cell(bytes: &[u8], delimiter: u8) -> Option<(f64, usize)> {
     }
     // At most 14 digits, so the integer is below 2^53 and exact as a double; the signed conversion is one
     // instruction where the unsigned one is several.
-    let value = mantissa as i64 as f64 / POW10[after_point as usize];
-    Some((if negative { -value } else { value }, end))
+    let digits = mantissa as i64 as f64;
+    let decimal = Decimal {
+        digits: if negative { -digits } else { digits },
+        after_point: after_point as usize,
+    };
+    Some((decimal, end))
 }
 
 /// Frame and sub-frame numbers. Some re-saved files write `12.0`, so an integral float is accepted too.
@@ -282,7 +308,7 @@ pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), 
     let expected: Vec<&str> = line.split(delimiter.as_char()).collect();
     let mut it = data_cells(line, delimiter);
     for (i, cell) in expected.iter().enumerate() {
-        if let Some(v) = it.next_plain() {
+        if let Some(v) = it.next_plain().map(Decimal::value) {
             let general = value(cell, decimal_comma);
             if general.map(|g| g.map(f64::to_bits)) != Ok(Some(v.to_bits())) {
                 return Err(format!(
@@ -397,9 +423,17 @@ mod tests {
             Ok(())
         );
         let mut it = data_cells("-123.4567,1234.5679", Delimiter::Comma);
-        assert_eq!(it.next_plain(), Some(-123.4567));
-        assert_eq!(it.next_plain(), Some(1234.5679));
+        let first = it.next_plain().expect("a plain decimal");
+        assert_eq!(first.value(), -123.4567);
+        assert_eq!(first.over_power_of_ten(3), -0.1234567);
+        assert_eq!(it.next_plain().map(Decimal::value), Some(1234.5679));
         assert_eq!(it.next_plain(), None);
+        // One division where parsing and then dividing by 1000 rounds twice and lands one unit off.
+        let mut it = data_cells("0.0013", Delimiter::Comma);
+        let d = it.next_plain().expect("a plain decimal");
+        let nearest = "0.0000013".parse::<f64>().expect("a number");
+        assert_eq!(d.over_power_of_ten(3), nearest);
+        assert_ne!(d.value() / 1000.0, nearest);
     }
 
     #[test]

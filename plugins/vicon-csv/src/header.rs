@@ -2,7 +2,7 @@
 
 use crate::capture::SectionKind;
 use crate::error::{Problem, quote};
-use crate::grammar::{Delimiter, header_cells};
+use crate::grammar::{Delimiter, POW10, header_cells};
 use crate::units;
 
 /// A label and the columns under it.
@@ -23,6 +23,9 @@ pub(crate) struct Header {
     pub groups: Vec<Group>,
     /// Per value column (from column 3 on): what a cell is divided by to get the stored value.
     pub divisors: Vec<f64>,
+    /// Each divisor as a power of ten, when it is one (every length unit is): a plain decimal is then divided
+    /// once, and becomes the double nearest to its value in metres.
+    pub divisor_exponents: Vec<Option<usize>>,
     pub warnings: Vec<String>,
 }
 
@@ -260,10 +263,15 @@ pub(crate) fn parse(rows: &Rows) -> Result<Header, (usize, Problem)> {
         }
     }
 
+    let divisor_exponents = divisors
+        .iter()
+        .map(|d| POW10.iter().take(4).position(|p| p == d))
+        .collect();
     Ok(Header {
         width,
         groups,
         divisors,
+        divisor_exponents,
         warnings,
     })
 }

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use crate::capture::{Capture, Component, Label, Section, SectionKind};
 use crate::error::{Problem, ReadError, quote};
-use crate::grammar::{self, Delimiter, is_blank, lone_cell, whole};
+use crate::grammar::{self, Decimal, Delimiter, is_blank, lone_cell, whole};
 use crate::header::{self, Header, Rows};
 
 /// No header or data row comes near this; a longer "line" is a binary file without newlines, which must not
@@ -428,20 +428,24 @@ fn row(
     let mut found = 2;
     // Nearly every cell of a row is a plain decimal; the general loop below takes over from the first that is
     // not, and is where every odd cell gets its message.
-    for (values, divisor) in columns.values.iter_mut().zip(&header.divisors) {
-        let Some(v) = it.next_plain() else {
+    let scaled = |d: Decimal, i: usize| match header.divisor_exponents[i] {
+        Some(e) => d.over_power_of_ten(e),
+        None => d.value() / header.divisors[i],
+    };
+    for (i, values) in columns.values.iter_mut().enumerate() {
+        let Some(d) = it.next_plain() else {
             break;
         };
-        values.push(v / divisor);
+        values.push(scaled(d, i));
         found += 1;
     }
     loop {
         let column = found;
         let i = column - 2;
         if column < header.width
-            && let Some(v) = it.next_plain()
+            && let Some(d) = it.next_plain()
         {
-            columns.values[i].push(v / header.divisors[i]);
+            columns.values[i].push(scaled(d, i));
             found += 1;
             continue;
         }
