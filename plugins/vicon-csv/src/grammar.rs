@@ -42,39 +42,6 @@ pub(crate) fn cells(line: &str, delimiter: Option<Delimiter>) -> impl Iterator<I
     })
 }
 
-/// The cells of a data row. Cells are short (`-123.4567`), and a plain byte loop finds the next delimiter
-/// sooner than a general substring search, whose setup costs more than such a cell.
-pub(crate) struct Cells<'a> {
-    rest: Option<&'a str>,
-    delimiter: u8,
-}
-
-pub(crate) fn data_cells(line: &str, delimiter: Delimiter) -> Cells<'_> {
-    Cells {
-        rest: Some(line),
-        delimiter: delimiter.as_char() as u8,
-    }
-}
-
-impl<'a> Iterator for Cells<'a> {
-    type Item = &'a str;
-
-    fn next(&mut self) -> Option<&'a str> {
-        let rest = self.rest?;
-        match rest.bytes().position(|b| b == self.delimiter) {
-            // The delimiter is ASCII, so the bytes either side of it are character boundaries.
-            Some(at) => {
-                self.rest = Some(&rest[at + 1..]);
-                Some(&rest[..at])
-            }
-            None => {
-                self.rest = None;
-                Some(rest)
-            }
-        }
-    }
-}
-
 /// A plain decimal as read: its digits as a signed integer, exact as a double, and how many of them follow the
 /// point. The division that makes it a number is left to the caller, who may fold a unit into it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,6 +51,14 @@ pub(crate) struct Decimal {
 }
 
 impl Decimal {
+    /// `digits` must be an integer below 2^53, so that it is exact.
+    pub(crate) fn new(digits: f64, after_point: usize) -> Decimal {
+        Decimal {
+            digits,
+            after_point,
+        }
+    }
+
     /// The double nearest to the decimal: an exact integer over an exact power of ten, one IEEE division.
     pub(crate) fn value(self) -> f64 {
         self.digits / POW10[self.after_point]
@@ -94,18 +69,6 @@ impl Decimal {
     /// twice, and wait on a second division.
     pub(crate) fn over_power_of_ten(self, e: usize) -> f64 {
         self.digits / POW10[self.after_point + e]
-    }
-}
-
-impl Cells<'_> {
-    /// The next cell when it is a plain decimal ([`plain_cell`]), read in the same pass that finds its end;
-    /// `None` leaves the cell, whatever it is, for [`Iterator::next`] and [`value`].
-    pub(crate) fn next_plain(&mut self) -> Option<Decimal> {
-        let rest = self.rest?;
-        let (v, end) = plain_cell(rest.as_bytes(), self.delimiter)?;
-        // `end` is at the ASCII delimiter or the end of the line, a character boundary either way.
-        self.rest = rest.get(end + 1..);
-        Some(v)
     }
 }
 
@@ -174,7 +137,7 @@ pub(crate) const POW10: [f64; 23] = [
 /// point the divisor is exact too, so the one IEEE division rounds correctly and the result is the same double
 /// `str::parse` gives (Clinger 1990). Anything else (an exponent, more digits) returns `None` for the general
 /// parser. Number parsing was most of the time spent reading a file.
-fn plain_decimal(bytes: &[u8]) -> Option<f64> {
+pub(crate) fn plain_decimal(bytes: &[u8]) -> Option<f64> {
     let (negative, digits) = match bytes.first()? {
         b'-' => (true, &bytes[1..]),
         b'+' => (false, &bytes[1..]),
@@ -300,29 +263,49 @@ pub(crate) fn whole(cell: &str) -> Option<u64> {
     }
 }
 
-/// Checks that a row read through [`Cells::next_plain`] has the cells and values that splitting it and reading
-/// every cell with [`value`] gives; the message says where they differ.
+/// Checks that a row splits into the cells `str::split` gives, and that every cell the fast paths read (the
+/// portable [`plain_cell`] and, where the processor has it, [`crate::wide`]) has the value [`value`] gives; the
+/// message says where they differ. Bytes after the line are digits, which must not be read as the last cell's.
 #[cfg(test)]
 pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), String> {
     let decimal_comma = delimiter == Delimiter::Semicolon;
+    let d = delimiter.as_char() as u8;
     let expected: Vec<&str> = line.split(delimiter.as_char()).collect();
-    let mut it = data_cells(line, delimiter);
-    for (i, cell) in expected.iter().enumerate() {
-        if let Some(v) = it.next_plain().map(Decimal::value) {
-            let general = value(cell, decimal_comma);
-            if general.map(|g| g.map(f64::to_bits)) != Ok(Some(v.to_bits())) {
-                return Err(format!(
-                    "cell {i}, {cell:?}: {v:?} where the general path has {general:?}"
-                ));
-            }
-        } else if it.next() != Some(*cell) {
-            return Err(format!("cell {i}, {cell:?}: not the same cell"));
+    let padded = format!("{line}7777777777777777");
+    if crate::wide::available() {
+        let mut ends = Vec::new();
+        crate::wide::cell_ends(padded.as_bytes(), line.len(), d, &mut ends)
+            .ok_or("not available")?;
+        let mut split: Vec<usize> = line
+            .match_indices(delimiter.as_char())
+            .map(|(i, _)| i)
+            .collect();
+        split.push(line.len());
+        if ends != split {
+            return Err(format!("{line:?}: cells end at {ends:?}, not {split:?}"));
         }
     }
-    match (it.next_plain(), it.next()) {
-        (None, None) => Ok(()),
-        _ => Err(format!("{line:?}: more cells than {}", expected.len())),
+    let mut start = 0;
+    for (i, cell) in expected.iter().enumerate() {
+        let general = value(cell, decimal_comma).map(|g| g.map(f64::to_bits));
+        let portable = plain_cell(&line.as_bytes()[start..], d)
+            .filter(|&(_, end)| end == cell.len())
+            .map(|(decimal, _)| decimal);
+        let wide = crate::wide::available()
+            .then(|| crate::wide::decimal(&padded.as_bytes()[start..], cell.len()))
+            .flatten();
+        for (path, read) in [("portable", portable), ("wide", wide)] {
+            if let Some(v) = read.map(Decimal::value)
+                && general != Ok(Some(v.to_bits()))
+            {
+                return Err(format!(
+                    "cell {i}, {cell:?}: {v:?} on the {path} path where the general path has {general:?}"
+                ));
+            }
+        }
+        start += cell.len() + 1;
     }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -388,17 +371,6 @@ mod tests {
     }
 
     #[test]
-    fn data_cells_split_as_the_standard_split_does() {
-        for line in ["", ",", "1,2,,3,", "a", ",,", "1.5,-2.25,é,x"] {
-            let ours: Vec<&str> = data_cells(line, Delimiter::Comma).collect();
-            let std: Vec<&str> = line.split(',').collect();
-            assert_eq!(ours, std, "{line:?}");
-        }
-        let ours: Vec<&str> = data_cells("1,5;2", Delimiter::Semicolon).collect();
-        assert_eq!(ours, ["1,5", "2"]);
-    }
-
-    #[test]
     fn the_one_pass_path_reads_what_the_general_path_reads() {
         let lines = [
             "",
@@ -422,15 +394,11 @@ mod tests {
             plain_path_agrees("1;2,5;-3,25;4.5", Delimiter::Semicolon),
             Ok(())
         );
-        let mut it = data_cells("-123.4567,1234.5679", Delimiter::Comma);
-        let first = it.next_plain().expect("a plain decimal");
-        assert_eq!(first.value(), -123.4567);
+        let (first, end) = plain_cell(b"-123.4567,1234.5679", b',').expect("a plain decimal");
+        assert_eq!((first.value(), end), (-123.4567, 9));
         assert_eq!(first.over_power_of_ten(3), -0.1234567);
-        assert_eq!(it.next_plain().map(Decimal::value), Some(1234.5679));
-        assert_eq!(it.next_plain(), None);
         // One division where parsing and then dividing by 1000 rounds twice and lands one unit off.
-        let mut it = data_cells("0.0013", Delimiter::Comma);
-        let d = it.next_plain().expect("a plain decimal");
+        let (d, _) = plain_cell(b"0.0013", b',').expect("a plain decimal");
         let nearest = "0.0000013".parse::<f64>().expect("a number");
         assert_eq!(d.over_power_of_ten(3), nearest);
         assert_ne!(d.value() / 1000.0, nearest);

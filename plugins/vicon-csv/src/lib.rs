@@ -15,6 +15,7 @@ mod header;
 mod reader;
 mod reply;
 pub mod units;
+mod wide;
 mod writer;
 
 pub use capture::{Capture, Component, Label, Section, SectionKind};

@@ -1,17 +1,26 @@
 //! The streaming reader: one line in memory at a time, each data row parsed straight into its columns.
 
 use std::fs::File;
-use std::io::{self, BufRead, BufReader, Read};
+use std::io::{self, Read};
 use std::path::Path;
 
 use crate::capture::{Capture, Component, Label, Section, SectionKind};
 use crate::error::{Problem, ReadError, quote};
-use crate::grammar::{self, Decimal, Delimiter, is_blank, lone_cell, whole};
+use crate::grammar::{self, Delimiter, is_blank, lone_cell, whole};
 use crate::header::{self, Header, Rows};
+use crate::wide;
 
 /// No header or data row comes near this; a longer "line" is a binary file without newlines, which must not
 /// be read into memory whole.
 const MAX_LINE: u64 = 16 << 20;
+
+/// How much is read from the input at a time: a few hundred rows, so that finding lines and cells runs over
+/// memory already in cache, and a read call costs little per row.
+const CHUNK: usize = 1 << 16;
+
+/// Bytes kept after the input in the buffer, so that a cell can be read sixteen bytes at a time up to the end
+/// of the last line.
+const SLACK: usize = wide::SLACK;
 
 /// How to read. The default detects the delimiter.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -29,18 +38,15 @@ impl ReadOptions {
             line: None,
             problem: Problem::Io(e.to_string()),
         })?;
-        self.read_from(BufReader::with_capacity(1 << 16, file), &name)
+        // The reader keeps its own buffer, so the file goes in unbuffered.
+        self.read_from(file, &name)
     }
 
-    /// Reads from any buffered input; `name` stands for the file in messages.
-    pub fn read_from(&self, input: impl BufRead, name: &str) -> Result<Capture, ReadError> {
+    /// Reads from any input; `name` stands for the file in messages.
+    pub fn read_from(&self, input: impl Read, name: &str) -> Result<Capture, ReadError> {
         Parser {
-            lines: Lines {
-                input,
-                text: String::new(),
-                number: 0,
-                newline: false,
-            },
+            lines: Lines::new(input),
+            wide: wide::available(),
             file: name,
             delimiter: self.delimiter,
             sections: Vec::new(),
@@ -55,58 +61,129 @@ pub fn read(path: impl AsRef<Path>) -> Result<Capture, ReadError> {
     ReadOptions::default().read(path)
 }
 
-/// Reads Nexus CSV text from any buffered input; `name` stands for the file in messages.
-pub fn read_from(input: impl BufRead, name: &str) -> Result<Capture, ReadError> {
+/// Reads Nexus CSV text from any input; `name` stands for the file in messages.
+pub fn read_from(input: impl Read, name: &str) -> Result<Capture, ReadError> {
     ReadOptions::default().read_from(input, name)
 }
 
+/// The input's lines, found in a buffer of a few chunks and handed out where they lie, without a copy. Only
+/// the current line and what follows it in the buffer are in memory.
 struct Lines<R> {
     input: R,
-    /// The current line without its line ending; reused, so reading allocates only when a line is longer
-    /// than any before.
-    text: String,
+    buffer: Vec<u8>,
+    /// `buffer[filled..]` is not input.
+    filled: usize,
+    /// The current line without its line ending, and where the next one starts.
+    start: usize,
+    end: usize,
+    next: usize,
+    at_end: bool,
     number: usize,
     /// Whether the current line ended with a newline: a short last row without one is a truncated file.
     newline: bool,
 }
 
-impl<R: BufRead> Lines<R> {
-    fn advance(&mut self) -> Result<bool, (usize, Problem)> {
-        self.text.clear();
-        let next = self.number + 1;
-        let read = match (&mut self.input)
-            .take(MAX_LINE + 1)
-            .read_line(&mut self.text)
-        {
-            Ok(n) => n,
-            Err(e) if e.kind() == io::ErrorKind::InvalidData => {
-                return Err((next, Problem::NotText));
+impl<R: Read> Lines<R> {
+    fn new(input: R) -> Self {
+        Lines {
+            input,
+            buffer: vec![0; CHUNK + SLACK],
+            filled: 0,
+            start: 0,
+            end: 0,
+            next: 0,
+            at_end: false,
+            number: 0,
+            newline: false,
+        }
+    }
+
+    /// Moves the unread rest to the front and reads more after it, growing the buffer when the rest fills it.
+    fn refill(&mut self) -> io::Result<()> {
+        if self.next > 0 {
+            self.buffer.copy_within(self.next..self.filled, 0);
+            self.filled -= self.next;
+            self.next = 0;
+        }
+        // Doubling, so that a long line costs its length in copies, not its length squared.
+        if self.buffer.len() - SLACK - self.filled < CHUNK / 2 {
+            let grown = (2 * self.buffer.len()).max(self.filled + CHUNK + SLACK);
+            self.buffer.resize(grown, 0);
+        }
+        let room = self.buffer.len() - SLACK;
+        loop {
+            match self.input.read(&mut self.buffer[self.filled..room]) {
+                Ok(0) => {
+                    self.at_end = true;
+                    return Ok(());
+                }
+                Ok(n) => {
+                    self.filled += n;
+                    return Ok(());
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(e),
             }
-            Err(e) => return Err((next, Problem::Io(e.to_string()))),
+        }
+    }
+
+    fn advance(&mut self) -> Result<bool, (usize, Problem)> {
+        let number = self.number + 1;
+        let (start, end, newline) = loop {
+            let rest = &self.buffer[self.next..self.filled];
+            if let Some(at) = memchr::memchr(b'\n', rest) {
+                break (self.next, self.next + at, true);
+            }
+            if rest.len() as u64 > MAX_LINE {
+                return Err((number, Problem::LineTooLong { limit: MAX_LINE }));
+            }
+            if self.at_end {
+                if rest.is_empty() {
+                    return Ok(false);
+                }
+                break (self.next, self.filled, false);
+            }
+            self.refill()
+                .map_err(|e| (number, Problem::Io(e.to_string())))?;
         };
-        if read == 0 {
-            return Ok(false);
-        }
-        self.number = next;
-        self.newline = self.text.ends_with('\n');
-        if !self.newline && read as u64 > MAX_LINE {
-            return Err((next, Problem::LineTooLong { limit: MAX_LINE }));
-        }
-        let end = self.text.trim_end_matches(['\n', '\r']).len();
-        self.text.truncate(end);
-        if self.number == 1 && self.text.starts_with('\u{feff}') {
-            self.text.drain(..'\u{feff}'.len_utf8());
+        self.next = if newline { end + 1 } else { end };
+        self.number = number;
+        self.newline = newline;
+        let line = &self.buffer[start..end];
+        let trimmed = line.len() - line.iter().rev().take_while(|&&b| b == b'\r').count();
+        let skip = if number == 1 && line.starts_with("\u{feff}".as_bytes()) {
+            "\u{feff}".len()
+        } else {
+            0
+        };
+        // An empty line has nothing to skip, so `skip` never passes `trimmed`.
+        self.start = start + skip.min(trimmed);
+        self.end = start + trimmed;
+        if std::str::from_utf8(&self.buffer[self.start..self.end]).is_err() {
+            return Err((number, Problem::NotText));
         }
         Ok(true)
     }
 
+    /// The current line, which [`Lines::advance`] checked is text.
     fn text(&self) -> &str {
-        &self.text
+        std::str::from_utf8(self.bytes()).unwrap_or_default()
+    }
+
+    fn bytes(&self) -> &[u8] {
+        &self.buffer[self.start..self.end]
+    }
+
+    /// The current line and at least [`SLACK`] bytes after it, whatever they are.
+    fn padded(&self) -> &[u8] {
+        &self.buffer[self.start..]
     }
 }
 
 struct Parser<'a, R> {
     lines: Lines<R>,
+    /// Whether [`wide`] can read the rows on this processor.
+    wide: bool,
     file: &'a str,
     delimiter: Option<Delimiter>,
     sections: Vec<Section>,
@@ -119,9 +196,11 @@ struct Columns {
     sub_frame: Vec<u32>,
     values: Vec<Vec<f64>>,
     empty_cells: usize,
+    /// Where each cell of the current row ends; kept between rows so that a row allocates nothing.
+    ends: Vec<usize>,
 }
 
-impl<R: BufRead> Parser<'_, R> {
+impl<R: Read> Parser<'_, R> {
     fn error(&self, line: usize, problem: Problem) -> ReadError {
         ReadError {
             file: self.file.to_string(),
@@ -344,16 +423,22 @@ impl<R: BufRead> Parser<'_, R> {
                 .map(|_| Vec::with_capacity(1024))
                 .collect(),
             empty_cells: 0,
+            ends: Vec::with_capacity(header.width + 1),
         };
         let mut jump_reported = false;
         while self.advance()? {
-            let text = self.lines.text();
-            if is_blank(text, Some(delimiter)) {
+            let bytes = self.lines.bytes();
+            // A data row starts with its frame number; only a row that does not can be blank.
+            if !bytes.first().is_some_and(u8::is_ascii_digit)
+                && is_blank(self.lines.text(), Some(delimiter))
+            {
                 break;
             }
             row(
                 section,
-                text,
+                self.lines.padded(),
+                bytes.len(),
+                self.wide,
                 delimiter,
                 header,
                 !self.lines.newline,
@@ -379,21 +464,85 @@ impl<R: BufRead> Parser<'_, R> {
     }
 }
 
+/// Text of a line [`Lines::advance`] checked, cut at delimiters, which are ASCII.
+fn text(bytes: &[u8]) -> &str {
+    std::str::from_utf8(bytes).unwrap_or_default()
+}
+
 /// One data row into the columns. `last` tells a short row at the very end (a truncated file) from one in the
 /// middle.
+///
+/// Every delimiter is found first, in one pass over the row, so that each cell is read from known bounds: the
+/// cells' reads then do not wait on one another, and with `wide` each is a few vector steps ([`wide`]).
+#[allow(clippy::too_many_arguments)]
 fn row(
     section: &str,
-    text: &str,
+    padded: &[u8],
+    len: usize,
+    wide: bool,
     delimiter: Delimiter,
     header: &Header,
     last: bool,
     columns: &mut Columns,
 ) -> Result<(), Problem> {
+    let mut ends = std::mem::take(&mut columns.ends);
+    let d = delimiter.as_char() as u8;
+    if !wide || wide::cell_ends(padded, len, d, &mut ends).is_none() {
+        ends.clear();
+        ends.extend(
+            padded[..len]
+                .iter()
+                .enumerate()
+                .filter(|&(_, &b)| b == d)
+                .map(|(i, _)| i),
+        );
+        ends.push(len);
+    }
+    let line = &padded[..len];
+    let scale = wide::Scale {
+        exponents: &header.divisor_exponents,
+        divisors: &header.divisors,
+    };
+    // Reads plain decimals from a column on, for as long as there are; where the next column starts.
+    let run = |(from, to): (usize, usize), ends: &[usize], values: &mut [Vec<f64>]| {
+        if wide {
+            return wide::plain_run(padded, ends, (from, to), &scale, values);
+        }
+        for column in from..to {
+            let start = ends[column - 1] + 1;
+            match grammar::plain_cell(&line[start..], d) {
+                Some((decimal, end)) if start + end == ends[column] => {
+                    values[column - 2].push(scale.value(decimal, column - 2));
+                }
+                _ => return column,
+            }
+        }
+        to
+    };
+    let result = row_cells(section, line, run, delimiter, header, last, columns, &ends);
+    columns.ends = ends;
+    result
+}
+
+#[allow(clippy::too_many_arguments)]
+fn row_cells(
+    section: &str,
+    line: &[u8],
+    run: impl Fn((usize, usize), &[usize], &mut [Vec<f64>]) -> usize,
+    delimiter: Delimiter,
+    header: &Header,
+    last: bool,
+    columns: &mut Columns,
+    ends: &[usize],
+) -> Result<(), Problem> {
     let decimal_comma = delimiter == Delimiter::Semicolon;
-    let mut it = grammar::data_cells(text, delimiter);
-    let frame_cell = it.next().unwrap_or("");
+    let cell = |i: usize| {
+        let start = if i == 0 { 0 } else { ends[i - 1] + 1 };
+        &line[start..ends[i]]
+    };
+    let frame_cell = text(cell(0));
     let Some(frame) = whole(frame_cell) else {
-        let (alone_name, alone) = lone_cell(text, Some(delimiter));
+        let (alone_name, alone) = lone_cell(text(line), Some(delimiter));
         return Err(if alone && !alone_name.is_empty() {
             Problem::MissingBlank {
                 section: section.to_string(),
@@ -405,6 +554,7 @@ fn row(
             }
         });
     };
+    let found = ends.len();
     let short = |found| {
         if last {
             Problem::Truncated {
@@ -418,56 +568,32 @@ fn row(
             }
         }
     };
-    let sub_cell = it.next().ok_or_else(|| short(1))?;
+    if found < 2 {
+        return Err(short(found));
+    }
+    let sub_cell = text(cell(1));
     let sub_frame = whole(sub_cell)
         .and_then(|s| u32::try_from(s).ok())
         .ok_or_else(|| Problem::BadSubFrame {
             found: quote(sub_cell),
         })?;
 
-    let mut found = 2;
-    // Nearly every cell of a row is a plain decimal; the general loop below takes over from the first that is
-    // not, and is where every odd cell gets its message.
-    let scaled = |d: Decimal, i: usize| match header.divisor_exponents[i] {
-        Some(e) => d.over_power_of_ten(e),
-        None => d.value() / header.divisors[i],
-    };
-    for (i, values) in columns.values.iter_mut().enumerate() {
-        let Some(d) = it.next_plain() else {
+    // Nearly every cell is a plain decimal, read in runs; the general reader takes the rest, one at a time,
+    // and gives each odd cell its message.
+    let values_end = found.min(header.width);
+    let mut column = 2;
+    while column < values_end {
+        column = run((column, values_end), ends, &mut columns.values);
+        if column == values_end {
             break;
-        };
-        values.push(scaled(d, i));
-        found += 1;
-    }
-    loop {
-        let column = found;
+        }
         let i = column - 2;
-        if column < header.width
-            && let Some(d) = it.next_plain()
-        {
-            columns.values[i].push(scaled(d, i));
-            found += 1;
-            continue;
-        }
-        let Some(cell) = it.next() else {
-            break;
-        };
-        found += 1;
-        if column >= header.width {
-            if !cell.trim().is_empty() {
-                return Err(Problem::ExtraCell {
-                    width: header.width,
-                    column: column + 1,
-                    found: quote(cell),
-                });
-            }
-            continue;
-        }
-        match grammar::value(cell, decimal_comma) {
-            Ok(Some(v)) => columns.values[i].push(v / header.divisors[i]),
+        let cell = text(cell(column));
+        let v = match grammar::value(cell, decimal_comma) {
+            Ok(Some(v)) => v / header.divisors[i],
             Ok(None) => {
-                columns.values[i].push(f64::NAN);
                 columns.empty_cells += 1;
+                f64::NAN
             }
             Err(()) => {
                 let (label, component) = header.describe(column);
@@ -478,10 +604,23 @@ fn row(
                     found: quote(cell),
                 });
             }
-        }
+        };
+        columns.values[i].push(v);
+        column += 1;
     }
     if found < header.width {
+        // The columns of this row are left uneven, but the error ends the read.
         return Err(short(found));
+    }
+    for column in header.width..found {
+        let extra = text(cell(column));
+        if !extra.trim().is_empty() {
+            return Err(Problem::ExtraCell {
+                width: header.width,
+                column: column + 1,
+                found: quote(extra),
+            });
+        }
     }
     columns.frame.push(frame);
     columns.sub_frame.push(sub_frame);
