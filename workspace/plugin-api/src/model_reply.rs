@@ -33,7 +33,11 @@ pub fn per_sample(
         .map(|name| kinematics.require(name))
         .collect::<Result<Vec<_>, _>>()?;
     let rows = kinematics.rows()?;
-    let mut out: Vec<Vec<f64>> = vec![Vec::with_capacity(rows); torque_columns::ALL.len()];
+    // Not `vec![Vec::with_capacity(rows); n]`: its clones are empty vectors without the capacity, which then
+    // grew by doubling, a copy at a time.
+    let mut out: Vec<Vec<f64>> = (0..torque_columns::ALL.len())
+        .map(|_| Vec::with_capacity(rows))
+        .collect();
     // One row across six columns: an index reads plainer than six zipped iterators.
     #[allow(clippy::needless_range_loop)]
     for i in 0..rows {
