@@ -38,21 +38,27 @@ impl ReadOptions {
             line: None,
             problem: Problem::Io(e.to_string()),
         })?;
-        // The reader keeps its own buffer, so the file goes in unbuffered.
-        self.read_from(file, &name)
+        // The reader keeps its own buffer, so the file goes in unbuffered. Its size tells the columns how long
+        // to be from the first row on, where they would otherwise grow by doubling, a copy each time.
+        let size = file.metadata().ok().map(|m| m.len());
+        self.parser(file, &name, size).run()
     }
 
     /// Reads from any input; `name` stands for the file in messages.
     pub fn read_from(&self, input: impl Read, name: &str) -> Result<Capture, ReadError> {
+        self.parser(input, name, None).run()
+    }
+
+    fn parser<'a, R: Read>(&self, input: R, name: &'a str, size: Option<u64>) -> Parser<'a, R> {
         Parser {
             lines: Lines::new(input),
+            size,
             wide: wide::available(),
             file: name,
             delimiter: self.delimiter,
             sections: Vec::new(),
             warnings: Vec::new(),
         }
-        .run()
     }
 }
 
@@ -78,6 +84,8 @@ struct Lines<R> {
     end: usize,
     next: usize,
     at_end: bool,
+    /// Bytes of input before `buffer`'s first.
+    before: u64,
     number: usize,
     /// Whether the current line ended with a newline: a short last row without one is a truncated file.
     newline: bool,
@@ -93,6 +101,7 @@ impl<R: Read> Lines<R> {
             end: 0,
             next: 0,
             at_end: false,
+            before: 0,
             number: 0,
             newline: false,
         }
@@ -101,6 +110,7 @@ impl<R: Read> Lines<R> {
     /// Moves the unread rest to the front and reads more after it, growing the buffer when the rest fills it.
     fn refill(&mut self) -> io::Result<()> {
         if self.next > 0 {
+            self.before += self.next as u64;
             self.buffer.copy_within(self.next..self.filled, 0);
             self.filled -= self.next;
             self.next = 0;
@@ -170,6 +180,11 @@ impl<R: Read> Lines<R> {
         std::str::from_utf8(self.bytes()).unwrap_or_default()
     }
 
+    /// Bytes of input up to the end of the current line.
+    fn consumed(&self) -> u64 {
+        self.before + self.next as u64
+    }
+
     fn bytes(&self) -> &[u8] {
         &self.buffer[self.start..self.end]
     }
@@ -182,6 +197,8 @@ impl<R: Read> Lines<R> {
 
 struct Parser<'a, R> {
     lines: Lines<R>,
+    /// The input's length in bytes, when it is a file.
+    size: Option<u64>,
     /// Whether [`wide`] can read the rows on this processor.
     wide: bool,
     file: &'a str,
@@ -446,6 +463,18 @@ impl<R: Read> Parser<'_, R> {
             )
             .map_err(|p| self.here(p))?;
             let n = columns.frame.len();
+            if n == 1
+                && let Some(size) = self.size
+            {
+                // Rows of a section are about as long as its first; a longer file than that costs a doubling.
+                let rows = size.saturating_sub(self.lines.consumed()) / (bytes.len() as u64 + 1) + 1;
+                let rows = rows as usize;
+                columns.frame.reserve(rows);
+                columns.sub_frame.reserve(rows);
+                for v in &mut columns.values {
+                    v.reserve(rows);
+                }
+            }
             if n >= 2 && !jump_reported {
                 let (f0, s0) = (columns.frame[n - 2], columns.sub_frame[n - 2]);
                 let (f1, s1) = (columns.frame[n - 1], columns.sub_frame[n - 1]);
@@ -458,6 +487,12 @@ impl<R: Read> Parser<'_, R> {
                         self.lines.number
                     ));
                 }
+            }
+        }
+        // A section followed by others was given room for the rest of the file.
+        for v in &mut columns.values {
+            if v.capacity() > v.len() + v.len() / 4 {
+                v.shrink_to_fit();
             }
         }
         Ok(columns)
