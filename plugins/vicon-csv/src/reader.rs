@@ -466,8 +466,11 @@ impl<R: Read> Parser<'_, R> {
             if n == 1
                 && let Some(size) = self.size
             {
-                // Rows of a section are about as long as its first; a longer file than that costs a doubling.
-                let rows = size.saturating_sub(self.lines.consumed()) / (bytes.len() as u64 + 1) + 1;
+                // Rows of a section are about as long as its first, unless that one is mostly gaps: at least
+                // eight bytes a cell are assumed, so that a file of short cells costs a doubling rather than a
+                // file of long ones several times its size in memory.
+                let row = (bytes.len() as u64 + 1).max(8 * header.width as u64);
+                let rows = size.saturating_sub(self.lines.consumed()) / row + 1;
                 let rows = rows as usize;
                 columns.frame.reserve(rows);
                 columns.sub_frame.reserve(rows);

@@ -10,8 +10,8 @@ use crate::grammar::Decimal;
 /// Bytes that may be read past a line's end: a cell's sixteen bytes from its first.
 pub(crate) const SLACK: usize = 16;
 
-/// Whether this processor can run the functions below. Checked once per file, which costs a few
-/// nanoseconds.
+/// Whether this processor can run the functions below. The standard library remembers the answer, so asking
+/// again costs a load.
 pub(crate) fn available() -> bool {
     #[cfg(target_arch = "x86_64")]
     {
