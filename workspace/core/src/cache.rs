@@ -5,7 +5,8 @@
 //! per trial, the key it was last computed with and whether it failed, which is how `plan` tells a stale trial
 //! from a processed one and says what changed. Every file is written whole and renamed into place, so a run
 //! killed at any moment leaves each entry either complete or absent, and a shard on another node can write its
-//! trials beside the others without coordination. An entry that already holds the same bytes is left alone.
+//! trials beside the others without coordination. An entry that already holds the same bytes is left alone, and
+//! one that changes is removed before the new one is renamed in ([`crate::output::write_atomic_if_changed`]).
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};

@@ -63,14 +63,23 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     written
 }
 
-/// [`write_atomic`], unless `path` already holds exactly `bytes`; says whether it wrote. A rerun that
-/// recomputes what it had (`--force`) then leaves the file alone: replacing a file by renaming over it makes
-/// ext4 flush the new one to disk at once (its `auto_da_alloc`), which cost more than the trial it stored.
+/// [`write_atomic`] for a file that may be absent for a moment, such as a cache entry: unless `path` already
+/// holds exactly `bytes` (then it is left alone), the old file is removed and the new one renamed into a free
+/// name. Says whether it wrote. Renaming over an existing file makes ext4 flush the new one to disk at once (its
+/// `auto_da_alloc`), which cost more than the trial it stored; a reader between the two steps finds no file,
+/// which for a cache is a miss.
 pub fn write_atomic_if_changed(path: &Path, bytes: &[u8]) -> std::io::Result<bool> {
-    let unchanged = std::fs::metadata(path).is_ok_and(|m| m.len() == bytes.len() as u64)
-        && std::fs::read(path).is_ok_and(|old| old == bytes);
-    if unchanged {
+    let old = std::fs::metadata(path).ok();
+    if old.as_ref().is_some_and(|m| m.len() == bytes.len() as u64)
+        && std::fs::read(path).is_ok_and(|old| old == bytes)
+    {
         return Ok(false);
+    }
+    if old.is_some() {
+        match std::fs::remove_file(path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
     }
     write_atomic(path, bytes).map(|()| true)
 }
