@@ -225,9 +225,8 @@ pub fn schema() -> Result<(), ExitCode> {
 
 /// The SHA-256 of a file, for provenance and `plugins --verbose`.
 fn file_sha256(path: &Path) -> String {
-    use sha2::Digest;
-    match std::fs::read(path) {
-        Ok(bytes) => format!("{:x}", sha2::Sha256::digest(&bytes)),
+    match armbench_core::fingerprint::sha256_file(path) {
+        Ok((sha256, _)) => sha256,
         Err(e) => format!("(unreadable: {e})"),
     }
 }

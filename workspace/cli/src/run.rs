@@ -414,6 +414,7 @@ impl Context<'_> {
                 error: e.to_string(),
             })
             .collect();
+        let digests = sink.digests();
         let (tables, pending) = sink
             .finish()
             .map_err(|e| failed("finishing the tables", &e))?;
@@ -431,8 +432,8 @@ impl Context<'_> {
         written?;
         self.timings
             .mark("the tables' writing, for as long as it outlasted the report");
-        manifest.outputs =
-            manifest::list_outputs(staged.dir()).map_err(|e| failed("listing the outputs", &e))?;
+        manifest.outputs = manifest::list_outputs_known(staged.dir(), &digests)
+            .map_err(|e| failed("listing the outputs", &e))?;
         let manifest_path = staged.dir().join(manifest::FILE);
         let text = serde_json::to_vec_pretty(&manifest)
             .map_err(|e| failed("encoding the manifest", &e))?;

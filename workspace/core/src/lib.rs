@@ -9,6 +9,7 @@ pub mod comparison;
 pub mod design;
 pub mod fingerprint;
 pub mod hash_memo;
+pub mod hashed_file;
 pub mod incremental;
 pub mod inspect;
 pub mod lock;

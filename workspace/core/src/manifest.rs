@@ -13,6 +13,7 @@ use serde_json::{Value, json};
 use crate::plan::Study;
 
 use crate::fingerprint::{PluginPrint, sha256_file};
+use crate::hashed_file::Digests;
 
 pub const FILE: &str = "manifest.json";
 /// Bumped when the manifest's fields change meaning.
@@ -118,18 +119,33 @@ pub fn file_entry(path: &Path) -> std::io::Result<FileEntry> {
 
 /// Every file under `dir` but the manifest, relative to `dir`, sorted, with its hash.
 pub fn list_outputs(dir: &Path) -> std::io::Result<Vec<FileEntry>> {
-    fn walk(root: &Path, dir: &Path, out: &mut Vec<FileEntry>) -> std::io::Result<()> {
+    list_outputs_known(dir, &Digests::default())
+}
+
+/// [`list_outputs`], taking the digest of a file hashed as it was written from `known` instead of reading it
+/// again; a file whose size has changed since is read.
+pub fn list_outputs_known(dir: &Path, known: &Digests) -> std::io::Result<Vec<FileEntry>> {
+    fn walk(
+        root: &Path,
+        dir: &Path,
+        known: &Digests,
+        out: &mut Vec<FileEntry>,
+    ) -> std::io::Result<()> {
         for entry in std::fs::read_dir(dir)? {
             let path = entry?.path();
             if path.is_dir() {
-                walk(root, &path, out)?;
+                walk(root, &path, known, out)?;
                 continue;
             }
             let rel = path.strip_prefix(root).unwrap_or(&path);
             if rel == Path::new(FILE) {
                 continue;
             }
-            let (sha256, size) = sha256_file(&path)?;
+            let on_disk = std::fs::metadata(&path)?.len();
+            let (sha256, size) = match known.get(&path) {
+                Some((sha256, size)) if size == on_disk => (sha256, size),
+                _ => sha256_file(&path)?,
+            };
             out.push(FileEntry {
                 path: rel.display().to_string(),
                 sha256,
@@ -139,7 +155,7 @@ pub fn list_outputs(dir: &Path) -> std::io::Result<Vec<FileEntry>> {
         Ok(())
     }
     let mut out = Vec::new();
-    walk(dir, dir, &mut out)?;
+    walk(dir, dir, known, &mut out)?;
     out.sort_by(|a, b| a.path.cmp(&b.path));
     Ok(out)
 }

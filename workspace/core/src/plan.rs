@@ -3,9 +3,9 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
+use crate::fingerprint::{Sha256, sha256_bytes};
 use armbench_plugin_api::{SegmentParams, SubjectParams};
 use serde_json::Value;
-use sha2::{Digest, Sha256};
 
 use crate::anthropometry::{self, SegmentRatios};
 use crate::protocol::{Cutoff, Problem, ProtocolError, RawProtocol, RawSegment, Sex, locate};
@@ -319,9 +319,9 @@ fn segment(
 
 fn seed_for(base: u64, trial_id: &str) -> u64 {
     let digest = Sha256::new()
-        .chain_update(base.to_le_bytes())
-        .chain_update(trial_id.as_bytes())
-        .finalize();
+        .chain(&base.to_le_bytes())
+        .chain(trial_id.as_bytes())
+        .finish();
     let mut bytes = [0u8; 8];
     bytes.copy_from_slice(&digest[..8]);
     u64::from_le_bytes(bytes)
@@ -349,7 +349,7 @@ fn device_file_config(path: &Path) -> Result<(Value, String), String> {
             path.display()
         ));
     }
-    Ok((value, format!("{:x}", Sha256::digest(text.as_bytes()))))
+    Ok((value, sha256_bytes(text.as_bytes())))
 }
 
 fn merge(into: &mut Value, extra: &Value) {
@@ -949,7 +949,7 @@ pub fn resolve_with(
     let dir = file.parent().unwrap_or(Path::new("."));
     Ok(Study {
         file: file.to_path_buf(),
-        protocol_sha256: format!("{:x}", Sha256::digest(text.as_bytes())),
+        protocol_sha256: sha256_bytes(text.as_bytes()),
         id: raw.study.id.clone(),
         report_title: raw
             .report

@@ -7,9 +7,9 @@
 //! subject sees the same arms: a dumbbell and an exoskeleton trial are compared draw by draw, and the spread of
 //! their difference is the spread of a difference, not of two independent estimates.
 
+use crate::fingerprint::Sha256;
 use armbench_plugin_api::{SegmentParams, SubjectParams};
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use super::settings::Uncertainty;
 
@@ -68,10 +68,10 @@ impl SplitMix {
 
 fn stream(seed: u64, subject: &str, draw: usize) -> SplitMix {
     let digest = Sha256::new()
-        .chain_update(seed.to_le_bytes())
-        .chain_update(subject.as_bytes())
-        .chain_update((draw as u64).to_le_bytes())
-        .finalize();
+        .chain(&seed.to_le_bytes())
+        .chain(subject.as_bytes())
+        .chain(&(draw as u64).to_le_bytes())
+        .finish();
     let mut bytes = [0u8; 8];
     bytes.copy_from_slice(&digest[..8]);
     SplitMix(u64::from_le_bytes(bytes))
@@ -222,10 +222,10 @@ pub fn propagate<E>(
     keep(&mut out, &first, points);
     match &linear {
         Some((pi0, slopes)) => {
-            let affine = Affine::new(&nominal, *pi0, slopes, points);
-            for k in 1..u.draws {
-                affine.keep(&mut out, &linear_parameters(&draw_subject(base, u, k)));
-            }
+            let pis: Vec<[f64; 6]> = (1..u.draws)
+                .map(|k| linear_parameters(&draw_subject(base, u, k)))
+                .collect();
+            Affine::new(&nominal, *pi0, slopes, points).keep(&mut out, &pis);
         }
         None => {
             for k in 1..u.draws {
@@ -239,61 +239,96 @@ pub fn propagate<E>(
 /// An affine model's draws without each draw's torques written out. Resampling and averaging are linear, so a
 /// draw's mean curve is the nominal mean curve plus each sensitivity's mean curve times the draw's change; its
 /// peaks are found in one pass over the reps' samples, each sample summed in the order [`predict`] sums it.
-struct Affine<'a> {
-    nominal: &'a RepTorques,
-    slopes: Vec<RepTorques>,
+struct Affine {
+    /// Per part (torque, inertial), per rep, per sample: the nominal value and its six slopes side by side, so
+    /// that one sample's seven numbers are read once for every draw.
+    rows: [Vec<Vec<[f64; 7]>>; 2],
     pi0: [f64; 6],
     mean: Vec<f64>,
     mean_slopes: Vec<Vec<f64>>,
 }
 
-impl<'a> Affine<'a> {
-    fn new(nominal: &'a RepTorques, pi0: [f64; 6], slopes: &[Vec<f64>], points: usize) -> Self {
+impl Affine {
+    fn new(nominal: &RepTorques, pi0: [f64; 6], slopes: &[Vec<f64>], points: usize) -> Self {
         let slopes: Vec<RepTorques> = slopes.iter().map(|s| unflatten(nominal, s)).collect();
+        let rows = |part: fn(&RepTorques) -> &Vec<Vec<f64>>| -> Vec<Vec<[f64; 7]>> {
+            part(nominal)
+                .iter()
+                .enumerate()
+                .map(|(r, rep)| {
+                    rep.iter()
+                        .enumerate()
+                        .map(|(i, &x)| {
+                            let mut row = [x; 7];
+                            for (cell, s) in row[1..].iter_mut().zip(&slopes) {
+                                *cell = part(s)[r][i];
+                            }
+                            row
+                        })
+                        .collect()
+                })
+                .collect()
+        };
         Affine {
+            rows: [rows(|r| &r.torque), rows(|r| &r.inertial)],
             mean: mean_curve(&nominal.torque, points),
             mean_slopes: slopes
                 .iter()
                 .map(|s| mean_curve(&s.torque, points))
                 .collect(),
-            nominal,
-            slopes,
             pi0,
         }
     }
 
-    fn keep(&self, out: &mut TrialDraws, pi: &[f64; 6]) {
-        let d: Vec<f64> = pi.iter().zip(&self.pi0).map(|(p, p0)| p - p0).collect();
-        let mut mean = self.mean.clone();
-        for (slope, dj) in self.mean_slopes.iter().zip(&d) {
-            for (m, s) in mean.iter_mut().zip(slope) {
-                *m += s * dj;
+    /// Keeps the draws with these linear parameters, in order. The draws run in the innermost loop: each draw's
+    /// sum is a chain of six dependent additions, and interleaving the draws' chains keeps the adder busy where
+    /// one draw at a time would wait on each addition in turn.
+    fn keep(&self, out: &mut TrialDraws, pis: &[[f64; 6]]) {
+        // The change of each parameter, parameter by parameter, so the draws of one parameter are contiguous.
+        let d: Vec<Vec<f64>> = (0..6)
+            .map(|j| pis.iter().map(|pi| pi[j] - self.pi0[j]).collect())
+            .collect();
+        for k in 0..pis.len() {
+            let mut mean = self.mean.clone();
+            for (slope, dj) in self.mean_slopes.iter().zip(&d) {
+                for (m, s) in mean.iter_mut().zip(slope) {
+                    *m += s * dj[k];
+                }
+            }
+            out.torque.extend(mean);
+        }
+        let [torque, inertial] = &self.rows;
+        out.peak_torque.extend(mean_peaks(torque, &d, pis.len()));
+        out.peak_inertial
+            .extend(mean_peaks(inertial, &d, pis.len()));
+    }
+}
+
+/// Per draw, the mean over the reps of the rep's signed peak, each sample being the nominal value plus each
+/// slope times the draw's change (`d[j][k]`: parameter `j`, draw `k`), added in parameter order.
+fn mean_peaks(reps: &[Vec<[f64; 7]>], d: &[Vec<f64>], draws: usize) -> Vec<f64> {
+    let n = reps.len().max(1) as f64;
+    let d: [&[f64]; 6] = std::array::from_fn(|j| &d[j][..draws]);
+    let mut sum = vec![0.0; draws];
+    let mut best = vec![0.0_f64; draws];
+    for rep in reps {
+        best.fill(0.0);
+        for row in rep {
+            for (k, b) in best.iter_mut().enumerate() {
+                let mut v = row[0];
+                for j in 0..6 {
+                    v += row[j + 1] * d[j][k];
+                }
+                if v.is_finite() && v.abs() > b.abs() {
+                    *b = v;
+                }
             }
         }
-        out.torque.extend(mean);
-        let peaks = |part: fn(&RepTorques) -> &Vec<Vec<f64>>| {
-            let reps = part(self.nominal);
-            let n = reps.len().max(1) as f64;
-            let mut sum = 0.0;
-            for (r, rep) in reps.iter().enumerate() {
-                let mut best: f64 = 0.0;
-                for (i, &x) in rep.iter().enumerate() {
-                    let v = self
-                        .slopes
-                        .iter()
-                        .zip(&d)
-                        .fold(x, |v, (s, dj)| v + part(s)[r][i] * dj);
-                    if v.is_finite() && v.abs() > best.abs() {
-                        best = v;
-                    }
-                }
-                sum += best;
-            }
-            sum / n
-        };
-        out.peak_torque.push(peaks(|r| &r.torque));
-        out.peak_inertial.push(peaks(|r| &r.inertial));
+        for (s, b) in sum.iter_mut().zip(&best) {
+            *s += b;
+        }
     }
+    sum.iter().map(|s| s / n).collect()
 }
 
 /// The mean over `reps` of each rep resampled to `points`.
@@ -563,6 +598,61 @@ mod tests {
             let inertial = one.peak_inertial[0];
             assert!(
                 (fast.peak_inertial[k] - inertial).abs() < 1e-9 * inertial.abs().max(1.0),
+                "draw {k}"
+            );
+        }
+    }
+
+    /// The interleaved pass gives each draw's peaks exactly as predicting the draw's torques in full and taking
+    /// each rep's signed peak does, on reps of different lengths with a non-finite sample among them.
+    #[test]
+    fn interleaved_peaks_equal_the_full_prediction_bit_for_bit() {
+        let base = subject();
+        let u = settings(
+            37,
+            Cv {
+                mass: 0.1,
+                com_ratio: 0.05,
+                gyration_ratio: 0.05,
+            },
+        );
+        let wave = |n: usize, phase: f64| -> Vec<f64> {
+            (0..n)
+                .map(|i| (i as f64 * 0.37 + phase).sin() * 3.0)
+                .collect()
+        };
+        let mut nominal = RepTorques {
+            torque: vec![wave(17, 0.0), wave(23, 1.0), wave(5, 2.0)],
+            inertial: vec![wave(17, 0.5), wave(23, 1.5), wave(5, 2.5)],
+        };
+        nominal.torque[1][4] = f64::NAN;
+        let size = flatten(&nominal).len();
+        let slopes: Vec<Vec<f64>> = (0..6)
+            .map(|j| {
+                (0..size)
+                    .map(|i| ((i * 7 + j * 13) % 11) as f64 - 5.0)
+                    .collect()
+            })
+            .collect();
+        let pi0 = linear_parameters(&base);
+        let pis: Vec<[f64; 6]> = (1..u.draws)
+            .map(|k| linear_parameters(&draw_subject(&base, &u, k)))
+            .collect();
+        let mut fast = TrialDraws::default();
+        Affine::new(&nominal, pi0, &slopes, 11).keep(&mut fast, &pis);
+        assert_eq!(fast.draws(), pis.len());
+        for (k, pi) in pis.iter().enumerate() {
+            let full = unflatten(&nominal, &predict(&nominal, &pi0, &slopes, pi));
+            let mut one = TrialDraws::default();
+            keep(&mut one, &full, 11);
+            assert_eq!(
+                fast.peak_torque[k].to_bits(),
+                one.peak_torque[0].to_bits(),
+                "draw {k}"
+            );
+            assert_eq!(
+                fast.peak_inertial[k].to_bits(),
+                one.peak_inertial[0].to_bits(),
                 "draw {k}"
             );
         }

@@ -2,8 +2,8 @@
 //! and leave memory, so a study of tens of thousands of trials holds only what the summary and the report
 //! need (a few reps and one mean curve per trial).
 
-use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use polars::io::csv::write::BatchedWriter as CsvBatches;
 use polars::io::parquet::write::BatchedWriter as ParquetBatches;
@@ -15,6 +15,7 @@ use super::lookup::{Curve, Curves, numbers};
 use super::{StudyTables, comparison_table, summary_table};
 use crate::analysis::overload::{self, Check};
 use crate::analysis::uncertainty::TrialDraws;
+use crate::hashed_file::{Digests, HashedFile};
 use crate::plan::Study;
 use crate::trial::TrialOutcome;
 
@@ -29,15 +30,20 @@ pub struct TableOptions {
 
 /// One table as Parquet and CSV, written a batch at a time.
 struct Writers {
-    parquet: ParquetBatches<File>,
-    csv: CsvBatches<File>,
+    parquet: ParquetBatches<HashedFile>,
+    csv: CsvBatches<HashedFile>,
 }
 
 impl Writers {
-    fn create(dir: &Path, name: &str, schema: &Schema) -> PolarsResult<Writers> {
-        let parquet = ParquetWriter::new(File::create(dir.join(format!("{name}.parquet")))?)
-            .batched(schema)?;
-        let csv = CsvWriter::new(File::create(dir.join(format!("{name}.csv")))?)
+    fn create(
+        dir: &Path,
+        name: &str,
+        schema: &Schema,
+        digests: &Arc<Digests>,
+    ) -> PolarsResult<Writers> {
+        let file = |ext: &str| HashedFile::create(&dir.join(format!("{name}.{ext}")), digests);
+        let parquet = ParquetWriter::new(file("parquet")?).batched(schema)?;
+        let csv = CsvWriter::new(file("csv")?)
             .include_header(true)
             .batched(schema)?;
         Ok(Writers { parquet, csv })
@@ -48,10 +54,11 @@ impl Writers {
         dir: &Path,
         name: &str,
         df: &DataFrame,
+        digests: &Arc<Digests>,
     ) -> PolarsResult<()> {
         let writers = match slot {
             Some(w) => w,
-            None => slot.insert(Writers::create(dir, name, df.schema())?),
+            None => slot.insert(Writers::create(dir, name, df.schema(), digests)?),
         };
         // The two encodings are independent, and encoding is most of a batch's cost in the tables.
         let Writers { parquet, csv } = writers;
@@ -67,11 +74,15 @@ impl Writers {
 }
 
 /// Writes a whole table at once.
-pub fn write_whole(dir: &Path, name: &str, df: &mut DataFrame) -> PolarsResult<()> {
-    ParquetWriter::new(File::create(dir.join(format!("{name}.parquet")))?).finish(df)?;
-    CsvWriter::new(File::create(dir.join(format!("{name}.csv")))?)
-        .include_header(true)
-        .finish(df)
+pub fn write_whole(
+    dir: &Path,
+    name: &str,
+    df: &mut DataFrame,
+    digests: &Arc<Digests>,
+) -> PolarsResult<()> {
+    let file = |ext: &str| HashedFile::create(&dir.join(format!("{name}.{ext}")), digests);
+    ParquetWriter::new(file("parquet")?).finish(df)?;
+    CsvWriter::new(file("csv")?).include_header(true).finish(df)
 }
 
 pub struct Sink<'a> {
@@ -86,6 +97,7 @@ pub struct Sink<'a> {
     checks: Vec<Check>,
     /// By trial index.
     draws: Vec<Option<TrialDraws>>,
+    digests: Arc<Digests>,
 }
 
 impl<'a> Sink<'a> {
@@ -102,7 +114,13 @@ impl<'a> Sink<'a> {
             curves: Curves::new(study),
             checks: Vec::new(),
             draws: vec![None; study.trials.len()],
+            digests: Digests::new(),
         }
+    }
+
+    /// The digests of the table files, each there once its file is closed.
+    pub fn digests(&self) -> Arc<Digests> {
+        Arc::clone(&self.digests)
     }
 
     /// Adds a batch of trials, in plan order; the rows of each table follow the order they were added in.
@@ -122,12 +140,18 @@ impl<'a> Sink<'a> {
         }
         if self.options.samples {
             let df = frames::samples(study, batch)?;
-            Writers::write(&mut self.samples, &self.dir, "samples", &df)?;
+            Writers::write(&mut self.samples, &self.dir, "samples", &df, &self.digests)?;
         }
         let mut curves = frames::curves(study, batch)?;
         self.remember(&curves)?;
         let curves = curves.drop_in_place("trial").map(|_| curves)?;
-        Writers::write(&mut self.curves_out, &self.dir, "curves", &curves)
+        Writers::write(
+            &mut self.curves_out,
+            &self.dir,
+            "curves",
+            &curves,
+            &self.digests,
+        )
     }
 
     /// Keeps each trial's mean curve (rows arrive sorted by trial, then percent).
@@ -173,12 +197,18 @@ impl<'a> Sink<'a> {
         let study = self.study;
         if self.options.samples && self.samples.is_none() {
             let df = frames::samples(study, &[])?;
-            Writers::write(&mut self.samples, &self.dir, "samples", &df)?;
+            Writers::write(&mut self.samples, &self.dir, "samples", &df, &self.digests)?;
         }
         if self.curves_out.is_none() {
             let mut df = frames::curves(study, &[])?;
             df.drop_in_place("trial")?;
-            Writers::write(&mut self.curves_out, &self.dir, "curves", &df)?;
+            Writers::write(
+                &mut self.curves_out,
+                &self.dir,
+                "curves",
+                &df,
+                &self.digests,
+            )?;
         }
         for w in [self.samples.take(), self.curves_out.take()]
             .into_iter()
@@ -235,6 +265,7 @@ impl<'a> Sink<'a> {
             PendingTables {
                 dir: self.dir.clone(),
                 tables: kept,
+                digests: Arc::clone(&self.digests),
             },
         ))
     }
@@ -245,15 +276,16 @@ impl<'a> Sink<'a> {
 pub struct PendingTables {
     dir: PathBuf,
     tables: Vec<(&'static str, DataFrame)>,
+    digests: Arc<Digests>,
 }
 
 impl PendingTables {
     /// Writes every table, Parquet and CSV, each table on a worker of its own: encoding them is most of the cost.
     pub fn write(mut self) -> PolarsResult<()> {
         use rayon::prelude::*;
-        let dir = &self.dir;
+        let (dir, digests) = (&self.dir, &self.digests);
         self.tables
             .par_iter_mut()
-            .try_for_each(|(name, df)| write_whole(dir, name, df))
+            .try_for_each(|(name, df)| write_whole(dir, name, df, digests))
     }
 }
