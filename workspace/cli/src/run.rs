@@ -194,9 +194,10 @@ struct Tally {
 impl Context<'_> {
     fn go(&self) -> Result<(), ExitCode> {
         let (study, args) = (self.study, self.args);
-        let mut memo = armbench_core::hash_memo::HashMemo::open(self.state);
-        let prints =
-            Prints::of(self.plugins, &mut memo).map_err(|e| failed("hashing the plugins", &e))?;
+        use armbench_core::hash_memo::HashMemo;
+        let prints = Prints::of(self.plugins, &mut HashMemo::for_plugins(self.state))
+            .map_err(|e| failed("hashing the plugins", &e))?;
+        let mut memo = HashMemo::open(self.state);
         self.timings.mark("hash the plugins");
         let keys = incremental::keys(study, &prints, &mut memo);
         let outputs_key = outputs_key(study, &prints, &keys, args.export);

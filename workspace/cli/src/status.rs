@@ -285,7 +285,8 @@ pub fn plan(
     let registry = registry(&study, plugin_dirs);
     let plugins = prepare(&study, &text_of, &registry)?;
     let out = out.unwrap_or_else(|| crate::run::default_out(&study));
-    let mut memo = armbench_core::hash_memo::HashMemo::open(&armbench_core::cache::state_dir(&out));
+    let mut memo =
+        armbench_core::hash_memo::HashMemo::for_plugins(&armbench_core::cache::state_dir(&out));
     let prints = Prints::of(&plugins, &mut memo).map_err(|e| {
         diagnostics::plain(format!("hashing the plugins: {e}"));
         ExitCode::from(FAILED)

@@ -24,6 +24,15 @@ pub struct HashMemo {
     file: PathBuf,
     entries: BTreeMap<String, Stamped>,
     changed: bool,
+    /// Forget files that are gone when saving: a memo shared by every study would otherwise only grow.
+    prune: bool,
+}
+
+fn read_entries(file: &Path) -> BTreeMap<String, Stamped> {
+    std::fs::read(file)
+        .ok()
+        .and_then(|b| serde_json::from_slice(&b).ok())
+        .unwrap_or_default()
 }
 
 #[cfg(unix)]
@@ -54,14 +63,43 @@ impl HashMemo {
     /// The memo kept in `state` (the study's state folder); empty when it is missing or unreadable.
     pub fn open(state: &Path) -> HashMemo {
         let file = state.join("file-hashes.json");
-        let entries = std::fs::read(&file)
-            .ok()
-            .and_then(|b| serde_json::from_slice(&b).ok())
-            .unwrap_or_default();
         HashMemo {
+            entries: read_entries(&file),
             file,
-            entries,
             changed: false,
+            prune: false,
+        }
+    }
+
+    /// The memo for plugin libraries. The same libraries serve every study, so they are remembered once per
+    /// user: a study's first run, into a new output folder, then does not read tens of MB of plugins only to
+    /// hash them. The folder is `$ARMBENCH_CACHE_DIR`, else `$XDG_CACHE_HOME/armbench`, else
+    /// `$HOME/.cache/armbench`; without any of them, or when it cannot be made, the study's state folder.
+    pub fn for_plugins(state: &Path) -> HashMemo {
+        let var = |name: &str| {
+            std::env::var_os(name)
+                .filter(|v| !v.is_empty())
+                .map(PathBuf::from)
+        };
+        let user = var("ARMBENCH_CACHE_DIR")
+            .or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("armbench")))
+            .or_else(|| var("HOME").map(|d| d.join(".cache").join("armbench")));
+        HashMemo::shared(user, state)
+    }
+
+    /// The memo in the shared folder `dir`, pruned of files that are gone; the state folder's without one.
+    fn shared(dir: Option<PathBuf>, state: &Path) -> HashMemo {
+        match dir {
+            Some(dir) if std::fs::create_dir_all(&dir).is_ok() => {
+                let file = dir.join("plugin-hashes.json");
+                HashMemo {
+                    entries: read_entries(&file),
+                    file,
+                    changed: false,
+                    prune: true,
+                }
+            }
+            _ => HashMemo::open(state),
         }
     }
 
@@ -112,10 +150,14 @@ impl HashMemo {
     }
 
     /// Keeps what was learnt; a memo that cannot be written only costs the next run the hashing.
-    pub fn save(&self) {
-        if self.changed
-            && let Ok(bytes) = serde_json::to_vec(&self.entries)
-        {
+    pub fn save(&mut self) {
+        if !self.changed {
+            return;
+        }
+        if self.prune {
+            self.entries.retain(|path, _| Path::new(path).exists());
+        }
+        if let Ok(bytes) = serde_json::to_vec(&self.entries) {
             let _ = write_atomic(&self.file, &bytes);
         }
     }
@@ -144,5 +186,38 @@ mod tests {
         std::fs::write(&lib, b"abd").expect("rewrite");
         assert_ne!(memo.sha256(&lib).expect("hash").0, "remembered");
         assert_ne!(memo.sha256(&lib).expect("hash").0, abc);
+    }
+
+    /// Two studies share the plugin memo: what one learnt, the other believes; a library that is gone is
+    /// forgotten when the memo is next saved.
+    #[test]
+    fn the_plugin_memo_is_shared_between_studies_and_forgets_deleted_files() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let shared = dir.path().join("user-cache");
+        let (lib, gone) = (dir.path().join("libkept.so"), dir.path().join("libgone.so"));
+        std::fs::write(&lib, b"abc").expect("write");
+        std::fs::write(&gone, b"xyz").expect("write");
+        let mut first = HashMemo::shared(Some(shared.clone()), &dir.path().join(".a.armbench"));
+        first.sha256_each(&[&lib, &gone]);
+        first.save();
+        let mut second = HashMemo::shared(Some(shared.clone()), &dir.path().join(".b.armbench"));
+        second
+            .entries
+            .get_mut(&lib.display().to_string())
+            .expect("entry")
+            .sha256 = "learnt".into();
+        assert_eq!(second.sha256(&lib).expect("hash").0, "learnt");
+        std::fs::remove_file(&gone).expect("remove");
+        second.changed = true;
+        second.save();
+        let third = HashMemo::shared(Some(shared), &dir.path().join(".c.armbench"));
+        assert!(third.entries.contains_key(&lib.display().to_string()));
+        assert!(!third.entries.contains_key(&gone.display().to_string()));
+        // Without a shared folder, the study's own.
+        let own = HashMemo::shared(None, &dir.path().join(".d.armbench"));
+        assert_eq!(
+            own.file,
+            dir.path().join(".d.armbench").join("file-hashes.json")
+        );
     }
 }

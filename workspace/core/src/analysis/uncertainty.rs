@@ -309,11 +309,15 @@ impl Affine {
 fn mean_peaks(reps: &[Vec<[f64; 7]>], d: &[Vec<f64>], draws: usize) -> Vec<f64> {
     let n = reps.len().max(1) as f64;
     let d: [&[f64]; 6] = std::array::from_fn(|j| &d[j][..draws]);
+    let widest: [f64; 6] =
+        std::array::from_fn(|j| d[j].iter().fold(0.0, |m: f64, x| m.max(x.abs())));
     let mut sum = vec![0.0; draws];
     let mut best = vec![0.0_f64; draws];
+    let mut rows = Vec::new();
     for rep in reps {
         best.fill(0.0);
-        for row in rep {
+        candidates(rep, &widest, &mut rows);
+        for row in &rows {
             for (k, b) in best.iter_mut().enumerate() {
                 let mut v = row[0];
                 for j in 0..6 {
@@ -329,6 +333,30 @@ fn mean_peaks(reps: &[Vec<[f64; 7]>], d: &[Vec<f64>], draws: usize) -> Vec<f64> 
         }
     }
     sum.iter().map(|s| s / n).collect()
+}
+
+/// The samples of a rep that can be some draw's peak, in order. A draw moves sample `i` by at most
+/// `r_i = Σ_j |s_ij| · max_k |d_kj|`, so its value lies within `|x_i| ± r_i`. Every draw's value at the sample
+/// with the largest `|x_i| - r_i` is at least that large, and a sample whose `|x_i| + r_i` is smaller cannot
+/// reach it: leaving it out changes no draw's peak, not even which of two equal values comes first. The
+/// margins of 1e-12 cover the rounding of the sums, which is below 1e-15 of their size. A sample with a
+/// non-finite number is always kept, for the full pass to judge.
+fn candidates(rep: &[[f64; 7]], widest: &[f64; 6], out: &mut Vec<[f64; 7]>) {
+    let reach =
+        |row: &[f64; 7]| -> f64 { row[1..].iter().zip(widest).map(|(s, w)| s.abs() * w).sum() };
+    let floor = rep
+        .iter()
+        .filter(|row| row.iter().all(|v| v.is_finite()))
+        .map(|row| {
+            let r = reach(row);
+            row[0].abs() - r - 1e-12 * (row[0].abs() + r)
+        })
+        .fold(0.0, f64::max);
+    out.clear();
+    out.extend(rep.iter().filter(|row| {
+        let top = (row[0].abs() + reach(row)) * (1.0 + 1e-12);
+        !(top < floor)
+    }));
 }
 
 /// The mean over `reps` of each rep resampled to `points`.
@@ -627,34 +655,51 @@ mod tests {
         };
         nominal.torque[1][4] = f64::NAN;
         let size = flatten(&nominal).len();
-        let slopes: Vec<Vec<f64>> = (0..6)
-            .map(|j| {
-                (0..size)
-                    .map(|i| ((i * 7 + j * 13) % 11) as f64 - 5.0)
-                    .collect()
-            })
-            .collect();
         let pi0 = linear_parameters(&base);
         let pis: Vec<[f64; 6]> = (1..u.draws)
             .map(|k| linear_parameters(&draw_subject(&base, &u, k)))
             .collect();
-        let mut fast = TrialDraws::default();
-        Affine::new(&nominal, pi0, &slopes, 11).keep(&mut fast, &pis);
-        assert_eq!(fast.draws(), pis.len());
-        for (k, pi) in pis.iter().enumerate() {
-            let full = unflatten(&nominal, &predict(&nominal, &pi0, &slopes, pi));
-            let mut one = TrialDraws::default();
-            keep(&mut one, &full, 11);
-            assert_eq!(
-                fast.peak_torque[k].to_bits(),
-                one.peak_torque[0].to_bits(),
-                "draw {k}"
-            );
-            assert_eq!(
-                fast.peak_inertial[k].to_bits(),
-                one.peak_inertial[0].to_bits(),
-                "draw {k}"
-            );
+        // Steep slopes, where every sample may be a peak, and shallow ones, where most samples are left out
+        // as unable to reach one; the third rep also has two samples of equal size at its peak.
+        nominal.torque[2] = vec![1.0, -2.5, 2.5, 0.5, 2.0];
+        for steepness in [1.0, 0.002] {
+            let slopes: Vec<Vec<f64>> = (0..6)
+                .map(|j| {
+                    (0..size)
+                        .map(|i| steepness * (((i * 7 + j * 13) % 11) as f64 - 5.0))
+                        .collect()
+                })
+                .collect();
+            let affine = Affine::new(&nominal, pi0, &slopes, 11);
+            let mut fast = TrialDraws::default();
+            affine.keep(&mut fast, &pis);
+            assert_eq!(fast.draws(), pis.len());
+            for (k, pi) in pis.iter().enumerate() {
+                let full = unflatten(&nominal, &predict(&nominal, &pi0, &slopes, pi));
+                let mut one = TrialDraws::default();
+                keep(&mut one, &full, 11);
+                assert_eq!(
+                    fast.peak_torque[k].to_bits(),
+                    one.peak_torque[0].to_bits(),
+                    "draw {k}"
+                );
+                assert_eq!(
+                    fast.peak_inertial[k].to_bits(),
+                    one.peak_inertial[0].to_bits(),
+                    "draw {k}"
+                );
+            }
+            let widest: [f64; 6] = std::array::from_fn(|j| {
+                pis.iter()
+                    .fold(0.0, |m: f64, pi| m.max((pi[j] - pi0[j]).abs()))
+            });
+            let mut kept = Vec::new();
+            candidates(&affine.rows[0][0], &widest, &mut kept);
+            if steepness < 0.01 {
+                assert!(kept.len() < 17 / 2, "{} of 17 samples kept", kept.len());
+            } else {
+                assert_eq!(kept.len(), 17);
+            }
         }
     }
 
