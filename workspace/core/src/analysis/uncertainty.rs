@@ -355,7 +355,8 @@ fn candidates(rep: &[[f64; 7]], widest: &[f64; 6], out: &mut Vec<[f64; 7]>) {
     out.clear();
     out.extend(rep.iter().filter(|row| {
         let top = (row[0].abs() + reach(row)) * (1.0 + 1e-12);
-        !(top < floor)
+        // A NaN `top` keeps the row.
+        top >= floor || top.is_nan()
     }));
 }
 
