@@ -226,70 +226,153 @@ pub const CURVE_MEASURES: [(&str, &str, &str); 5] = [
 
 /// The mean ± SD curve of each trial of the batch over its used reps, in trial order, with the trial's index
 /// in a leading `trial` column (dropped before writing). A condition is one trial, so a batch of whole trials
-/// aggregates exactly what the whole study would.
+/// aggregates exactly what the whole study would. A trial without used reps has no rows.
 ///
-/// The rows are grouped on one integer per trial and point, and the trial's keys are put back after: grouping
-/// on the text keys themselves cost most of the time a batch spent in the tables. The rows are laid out point
-/// by point, each point's reps together, so that the integer counts up and polars, told so, groups by slicing
-/// where it would otherwise hash every row, which then took most of that time.
+/// Each point is two to five numbers, so the mean and SD are taken here rather than by a polars group-by:
+/// its cost per group, about a microsecond for each of the ten aggregations, was a fifth of a 2,400-trial
+/// run, a hundred times the arithmetic. The SD is the sample SD (n − 1) from the deviations about the mean,
+/// null for a single rep, as polars' `std(1)` gives; a NaN sample makes its point's mean and SD NaN.
 pub fn curves(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFrame> {
     let points = study.processing.normalise_points;
-    let mut point = Vec::new();
-    let mut measures: [Vec<f64>; 5] = Default::default();
-    for o in outcomes {
+    let mut order: Vec<&TrialOutcome> = outcomes.iter().filter(|o| !o.curves.is_empty()).collect();
+    order.sort_by_key(|o| o.trial);
+    let rows = order.len() * points;
+    let mut trial: Vec<u32> = Vec::with_capacity(rows);
+    let mut percent: Vec<f64> = Vec::with_capacity(rows);
+    let mut means: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(rows));
+    let mut sds: [Vec<Option<f64>>; 5] = std::array::from_fn(|_| Vec::with_capacity(rows));
+    let mut values = Vec::new();
+    for o in order {
         for k in 0..points {
-            point.extend(std::iter::repeat_n(
-                (o.trial * points + k) as u64,
-                o.curves.len(),
-            ));
-            for c in &o.curves {
-                for (all, one) in measures.iter_mut().zip([
-                    &c.angle_deg,
-                    &c.torque,
-                    &c.inertial,
-                    &c.gravity,
-                    &c.spring,
-                ]) {
-                    all.push(one.get(k).copied().unwrap_or(f64::NAN));
-                }
+            trial.push(o.trial as u32);
+            percent.push(100.0 * k as f64 / (points - 1).max(1) as f64);
+            for (m, (mean, sd)) in means.iter_mut().zip(&mut sds).enumerate() {
+                values.clear();
+                values.extend(o.curves.iter().map(|c| {
+                    let measure = [&c.angle_deg, &c.torque, &c.inertial, &c.gravity, &c.spring][m];
+                    measure.get(k).copied().unwrap_or(f64::NAN)
+                }));
+                let (mu, sigma) = mean_sd(&values);
+                mean.push(mu);
+                sd.push(sigma);
             }
         }
-    }
-    let ascending = point.is_sorted();
-    let mut point = Column::new("point".into(), point);
-    if ascending {
-        point.set_sorted_flag(polars::series::IsSorted::Ascending);
-    }
-    let mut columns = vec![point];
-    for ((name, _, _), values) in CURVE_MEASURES.iter().zip(measures) {
-        columns.push(Column::new((*name).into(), values));
-    }
-    let mut aggs: Vec<Expr> = Vec::new();
-    for (name, stem, unit) in CURVE_MEASURES {
-        aggs.push(col(name).mean().alias(format!("{stem}_mean_{unit}")));
-        aggs.push(col(name).std(1).alias(format!("{stem}_sd_{unit}")));
-    }
-    let stats = frame(columns)?
-        .lazy()
-        .group_by([col("point")])
-        .agg(aggs)
-        .sort(["point"], SortMultipleOptions::default())
-        .collect()?;
-    let point = stats.column("point")?.u64()?;
-    let mut trial: Vec<u32> = Vec::with_capacity(stats.height());
-    let mut percent: Vec<f64> = Vec::with_capacity(stats.height());
-    for p in point.into_no_null_iter() {
-        let (t, k) = ((p as usize) / points, (p as usize) % points);
-        trial.push(t as u32);
-        percent.push(100.0 * k as f64 / (points - 1) as f64);
     }
     let mut out = key_columns(study, &trial);
     out.insert(0, Column::new("trial".into(), trial));
     out.push(Column::new("percent".into(), percent));
-    for (_, stem, unit) in CURVE_MEASURES {
-        for what in ["mean", "sd"] {
-            out.push(stats.column(&format!("{stem}_{what}_{unit}"))?.clone());
-        }
+    for (((_, stem, unit), mean), sd) in CURVE_MEASURES.iter().zip(means).zip(sds) {
+        out.push(Column::new(format!("{stem}_mean_{unit}").into(), mean));
+        out.push(Column::new(format!("{stem}_sd_{unit}").into(), sd));
     }
     frame(out)
+}
+
+/// The mean of `values` and their sample SD, `None` for fewer than two.
+fn mean_sd(values: &[f64]) -> (f64, Option<f64>) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let sd = (values.len() > 1).then(|| {
+        let squares: f64 = values.iter().map(|v| (v - mean) * (v - mean)).sum();
+        (squares / (n - 1.0)).sqrt()
+    });
+    (mean, sd)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::signal::gaps::GapReport;
+    use crate::trial::RepCurve;
+
+    fn study() -> Study {
+        let file = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../protocols/wu-chen-2014.yaml"
+        );
+        crate::plan::load_study(std::path::Path::new(file)).expect("the bundled protocol")
+    }
+
+    fn outcome(trial: usize, torques: &[&[f64]]) -> TrialOutcome {
+        TrialOutcome {
+            trial,
+            frames: 1000,
+            cutoff_hz: 6.0,
+            gaps: GapReport::default(),
+            driven_joint: "elbow".into(),
+            reps: Vec::new(),
+            samples: None,
+            curves: torques
+                .iter()
+                .enumerate()
+                .map(|(r, t)| RepCurve {
+                    rep: r as u32 + 1,
+                    angle_deg: t.iter().map(|v| 10.0 * v).collect(),
+                    torque: t.to_vec(),
+                    inertial: vec![0.5; t.len()],
+                    gravity: t.to_vec(),
+                    spring: vec![0.0; t.len()],
+                })
+                .collect(),
+            recovery_error: None,
+            warnings: Vec::new(),
+            series: None,
+            draws: None,
+        }
+    }
+
+    /// Hand values: reps 1, 2, 4 have mean 7/3 and sample SD √(7/3) (deviations -4/3, -1/3, 5/3, squares
+    /// summing to 42/9, over n − 1 = 2); a single rep has no SD; a rep too short for a point makes it NaN.
+    #[test]
+    fn curves_are_each_points_mean_and_sample_sd_over_the_reps_in_trial_order() {
+        let study = study();
+        let points = study.processing.normalise_points;
+        let full = |v: f64| vec![v; points];
+        let short = vec![3.0; points - 1];
+        let (one, two, four) = (full(1.0), full(2.0), full(4.0));
+        let batch = [
+            outcome(5, &[&one, &two, &four]),
+            outcome(2, &[&two]),
+            outcome(9, &[]),
+            outcome(7, &[&one, &short]),
+        ];
+        let df = curves(&study, &batch).expect("curves");
+        assert_eq!(
+            df.height(),
+            3 * points,
+            "trial 9 has no used reps, so no rows"
+        );
+        let trial: Vec<u32> = df
+            .column("trial")
+            .expect("trial")
+            .u32()
+            .expect("u32")
+            .into_no_null_iter()
+            .collect();
+        assert_eq!((trial[0], trial[points], trial[2 * points]), (2, 5, 7));
+        let f = |name: &str| df.column(name).expect(name).f64().expect("f64").clone();
+        let (mean, sd, percent) = (f("torque_mean_nm"), f("torque_sd_nm"), f("percent"));
+        assert_eq!(
+            (percent.get(0), percent.get(points - 1)),
+            (Some(0.0), Some(100.0))
+        );
+        assert_eq!((mean.get(0), sd.get(0)), (Some(2.0), None));
+        let at = points + 3;
+        assert!((mean.get(at).expect("mean") - 7.0 / 3.0).abs() < 1e-15);
+        assert!((sd.get(at).expect("sd") - (7.0f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!(
+            f("angle_mean_deg").get(at).map(|v| (v * 3.0).round()),
+            Some(70.0)
+        );
+        assert_eq!(f("inertial_sd_nm").get(at), Some(0.0));
+        // Trial 7: both reps at the first points, the short one missing at the last.
+        assert_eq!(
+            (mean.get(2 * points), sd.get(2 * points)),
+            (Some(2.0), Some(2f64.sqrt()))
+        );
+        let last = 3 * points - 1;
+        assert!(mean.get(last).expect("mean").is_nan() && sd.get(last).expect("sd").is_nan());
+        // The schema does not depend on the batch.
+        assert_eq!(curves(&study, &[]).expect("empty").schema(), df.schema());
+    }
 }
