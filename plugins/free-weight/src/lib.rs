@@ -122,10 +122,10 @@ impl Model for FreeWeight {
                 Vector2::from(s.qd),
                 Vector2::from(s.qdd),
             );
-            let tau = chain.joint_torques(&q, &qd, &qdd);
-            let (mut shoulder, mut elbow) = (tau.shoulder, tau.elbow);
-            let mut inertia = chain.inertia_along(&q, &direction);
-            let mut device = inertia - bare.inertia_along(&q, &direction);
+            let at = chain.sample(&bare, (&q, &qd, &qdd), &direction);
+            let (mut shoulder, mut elbow) = (at.torques.shoulder, at.torques.elbow);
+            let mut inertia = at.inertia;
+            let mut device = inertia - at.bare_inertia;
             // Only the driven joint has a printed equation; the other joint keeps the corrected model's columns.
             if let Some(equation) = printed {
                 let (theta, ddtheta) = match equation {

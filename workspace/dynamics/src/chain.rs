@@ -308,4 +308,38 @@ impl Chain {
     pub fn inertia_along(&self, q: &Vector2<f64>, s: &Vector2<f64>) -> f64 {
         s.dot(&(self.mass_matrix(q) * s))
     }
+
+    /// What a device model reports at one sample: [`Chain::joint_torques`], [`Chain::inertia_along`] `s`, and
+    /// `bare`'s inertia along `s` (the arm without the device, for the device's share), with the same values
+    /// as the three calls. Asked apart, they took each link's sine and cosine three times and this chain's
+    /// mass matrix twice, and the trigonometry was the largest part of a model's time.
+    pub fn sample(
+        &self,
+        bare: &Chain,
+        (q, qd, qdd): (&Vector2<f64>, &Vector2<f64>, &Vector2<f64>),
+        s: &Vector2<f64>,
+    ) -> Sample {
+        let pose = Pose::of(q);
+        let m = self.mass_matrix_at(&pose);
+        let parts = ForceParts {
+            inertial: m * qdd + self.velocity_terms_at(&pose, qd),
+            gravity: self.gravity_forces_at(&pose),
+            spring: self.spring_forces_at(&pose),
+        };
+        Sample {
+            torques: JointTorques::from_parts(&parts),
+            inertia: s.dot(&(m * s)),
+            bare_inertia: s.dot(&(bare.mass_matrix_at(&pose) * s)),
+        }
+    }
+}
+
+/// One sample of a device model, from [`Chain::sample`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    pub torques: JointTorques,
+    /// The inertia along the motion's direction, kg·m².
+    pub inertia: f64,
+    /// The same for the arm without the device.
+    pub bare_inertia: f64,
 }

@@ -9,7 +9,7 @@ mod geometry;
 pub mod motion;
 
 pub use arm::{HandLoad, Segment, two_link_arm};
-pub use chain::{Body, Chain, ForceParts, Frame, JointTorques, Point, Spring};
+pub use chain::{Body, Chain, ForceParts, Frame, JointTorques, Point, Sample, Spring};
 pub use motion::Motion;
 
 /// Standard gravity, m/s². The paper's numbers (14.92 N·m …) are reproduced with 9.81.

@@ -326,3 +326,30 @@ fn a_point_weight_needs_m_g_d_sin_theta_and_has_m_d_squared() {
         }
     }
 }
+
+/// One pose for the three a device model needs: the same numbers, to the bit, as asking for each apart.
+#[test]
+fn a_sample_is_the_torques_and_both_inertias_asked_apart() {
+    let chain = loaded_sprung_arm();
+    let (u, f) = male();
+    let bare = two_link_arm(u, f, None, G);
+    for s in states() {
+        let (q, qd, qdd) = (
+            Vector2::new(s[0], s[3]),
+            Vector2::new(s[1], s[4]),
+            Vector2::new(s[2], s[5]),
+        );
+        for direction in [Vector2::new(1.0, 1.0), Vector2::new(0.0, 1.0)] {
+            let one = chain.sample(&bare, (&q, &qd, &qdd), &direction);
+            assert_eq!(one.torques, chain.joint_torques(&q, &qd, &qdd));
+            assert_eq!(
+                one.inertia.to_bits(),
+                chain.inertia_along(&q, &direction).to_bits()
+            );
+            assert_eq!(
+                one.bare_inertia.to_bits(),
+                bare.inertia_along(&q, &direction).to_bits()
+            );
+        }
+    }
+}
