@@ -62,12 +62,15 @@ fn stamp(_: &Path) -> Option<[u64; 6]> {
 impl HashMemo {
     /// The memo kept in `state` (the study's state folder); empty when it is missing or unreadable.
     pub fn open(state: &Path) -> HashMemo {
-        let file = state.join("file-hashes.json");
+        HashMemo::at(state.join("file-hashes.json"), false)
+    }
+
+    fn at(file: PathBuf, prune: bool) -> HashMemo {
         HashMemo {
             entries: read_entries(&file),
             file,
             changed: false,
-            prune: false,
+            prune,
         }
     }
 
@@ -91,13 +94,7 @@ impl HashMemo {
     fn shared(dir: Option<PathBuf>, state: &Path) -> HashMemo {
         match dir {
             Some(dir) if std::fs::create_dir_all(&dir).is_ok() => {
-                let file = dir.join("plugin-hashes.json");
-                HashMemo {
-                    entries: read_entries(&file),
-                    file,
-                    changed: false,
-                    prune: true,
-                }
+                HashMemo::at(dir.join("plugin-hashes.json"), true)
             }
             _ => HashMemo::open(state),
         }
