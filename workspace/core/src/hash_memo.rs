@@ -28,6 +28,16 @@ pub struct HashMemo {
     prune: bool,
 }
 
+/// A file's entry is under its absolute path, so that `data/x.csv` from the study's folder and the same file
+/// named from elsewhere share one: otherwise running a study from another folder hashed every capture again.
+/// Made without touching the disk (no symbolic link is followed), as the stamp already names the file.
+fn key(path: &Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
+}
+
 fn read_entries(file: &Path) -> BTreeMap<String, Stamped> {
     std::fs::read(file)
         .ok()
@@ -116,7 +126,7 @@ impl HashMemo {
             .par_iter()
             .map(|path| {
                 let before = stamp(path);
-                if let (Some(s), Some(e)) = (before, self.entries.get(&path.display().to_string()))
+                if let (Some(s), Some(e)) = (before, self.entries.get(&key(path)))
                     && e.stamp == s
                 {
                     return (Ok((e.sha256.clone(), e.size)), None);
@@ -132,7 +142,7 @@ impl HashMemo {
             .map(|((hashed, steady), path)| {
                 if let (Ok((sha256, size)), Some(stamp)) = (&hashed, steady) {
                     self.entries.insert(
-                        path.display().to_string(),
+                        key(path),
                         Stamped {
                             stamp,
                             sha256: sha256.clone(),
@@ -183,6 +193,21 @@ mod tests {
         std::fs::write(&lib, b"abd").expect("rewrite");
         assert_ne!(memo.sha256(&lib).expect("hash").0, "remembered");
         assert_ne!(memo.sha256(&lib).expect("hash").0, abc);
+    }
+
+    /// A file named relatively and absolutely is one entry.
+    #[test]
+    fn a_file_named_from_another_folder_is_the_same_entry() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cwd = std::env::current_dir().expect("cwd");
+        let file = cwd.join("Cargo.toml");
+        let mut memo = HashMemo::open(dir.path());
+        memo.sha256(Path::new("Cargo.toml")).expect("hash");
+        memo.entries
+            .get_mut(&file.display().to_string())
+            .expect("absolute key")
+            .sha256 = "learnt".into();
+        assert_eq!(memo.sha256(&file).expect("hash").0, "learnt");
     }
 
     /// Two studies share the plugin memo: what one learnt, the other believes; a library that is gone is
