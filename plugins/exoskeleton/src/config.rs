@@ -139,6 +139,8 @@ pub struct Device {
     /// Link 4's length per subject id, m; a subject not listed gets its own forearm length.
     pub forearm_link: BTreeMap<String, f64>,
     pub settings: Vec<Setting>,
+    /// Where each subject's settings are in `settings`: a cohort lists thousands, and every trial looks its own up.
+    by_subject: BTreeMap<String, Vec<usize>>,
 }
 
 impl Device {
@@ -163,6 +165,7 @@ impl Device {
                 )));
             }
         }
+        let (settings, by_subject) = settings(raw.settings.as_ref(), slide_screw)?;
         Ok(Device {
             formulation: formulation(raw.formulation.as_ref())?,
             slide_screw,
@@ -204,7 +207,8 @@ impl Device {
             )?,
             springs,
             forearm_link: forearm_link(raw.forearm_link_mm.as_ref())?,
-            settings: settings(raw.settings.as_ref(), slide_screw)?,
+            settings,
+            by_subject,
         })
     }
 
@@ -215,9 +219,11 @@ impl Device {
 
     /// The setting listed for this subject and load, m.
     pub fn listed(&self, subject: &str, load_kg: f64, element: &Element) -> Option<f64> {
-        self.settings
+        self.by_subject
+            .get(subject)?
             .iter()
-            .find(|s| s.subject == subject && same_load(s.load_kg, load_kg))
+            .map(|&i| &self.settings[i])
+            .find(|s| same_load(s.load_kg, load_kg))
             .and_then(|s| s.values[element.index()])
     }
 }
@@ -538,9 +544,14 @@ fn forearm_link(value: Option<&Value>) -> Result<BTreeMap<String, f64>, PluginEr
         .collect()
 }
 
-fn settings(value: Option<&Value>, slide_screw: [f64; 2]) -> Result<Vec<Setting>, PluginError> {
+/// The settings in the order listed, and where each subject's are.
+#[allow(clippy::type_complexity)]
+fn settings(
+    value: Option<&Value>,
+    slide_screw: [f64; 2],
+) -> Result<(Vec<Setting>, BTreeMap<String, Vec<usize>>), PluginError> {
     let Some(value) = value else {
-        return Ok(Vec::new());
+        return Ok(Default::default());
     };
     let items = value.as_array().ok_or_else(|| {
         PluginError(format!(
@@ -549,6 +560,9 @@ fn settings(value: Option<&Value>, slide_screw: [f64; 2]) -> Result<Vec<Setting>
     })?;
     let [lo, hi] = slide_screw.map(|x| x / MM);
     let mut out: Vec<Setting> = Vec::with_capacity(items.len());
+    // A repeated setting is found among its subject's alone: comparing each entry with every one before it made
+    // a cohort's configuration quadratic to read, and it is read for every worker's instance of the plugin.
+    let mut by_subject: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     for (i, item) in items.iter().enumerate() {
         let path = format!("settings[{i}]");
         let raw: RawSetting = nested(item, &path)?;
@@ -582,19 +596,18 @@ fn settings(value: Option<&Value>, slide_screw: [f64; 2]) -> Result<Vec<Setting>
                 "{path}: expected at least one of l_CA1_mm, l_SA2_mm, l_SA3_mm"
             )));
         }
-        if let Some(j) = out
-            .iter()
-            .position(|s| s.subject == subject && same_load(s.load_kg, load_kg))
-        {
+        let listed = by_subject.entry(subject.clone()).or_default();
+        if let Some(&j) = listed.iter().find(|&&j| same_load(out[j].load_kg, load_kg)) {
             return Err(PluginError(format!(
                 "{path}: subject `{subject}` at {load_kg} kg is already listed in settings[{j}]"
             )));
         }
+        listed.push(out.len());
         out.push(Setting {
             subject,
             load_kg,
             values,
         });
     }
-    Ok(out)
+    Ok((out, by_subject))
 }
