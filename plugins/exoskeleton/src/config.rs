@@ -140,8 +140,11 @@ pub struct Device {
     pub forearm_link: BTreeMap<String, f64>,
     pub settings: Vec<Setting>,
     /// Where each subject's settings are in `settings`: a cohort lists thousands, and every trial looks its own up.
-    by_subject: BTreeMap<String, Vec<usize>>,
+    by_subject: BySubject,
 }
+
+/// Indices into `Device::settings`, by subject id.
+type BySubject = BTreeMap<String, Vec<usize>>;
 
 impl Device {
     pub fn read(config: &Value) -> Result<Device, PluginError> {
@@ -545,11 +548,10 @@ fn forearm_link(value: Option<&Value>) -> Result<BTreeMap<String, f64>, PluginEr
 }
 
 /// The settings in the order listed, and where each subject's are.
-#[allow(clippy::type_complexity)]
 fn settings(
     value: Option<&Value>,
     slide_screw: [f64; 2],
-) -> Result<(Vec<Setting>, BTreeMap<String, Vec<usize>>), PluginError> {
+) -> Result<(Vec<Setting>, BySubject), PluginError> {
     let Some(value) = value else {
         return Ok(Default::default());
     };
@@ -562,7 +564,7 @@ fn settings(
     let mut out: Vec<Setting> = Vec::with_capacity(items.len());
     // A repeated setting is found among its subject's alone: comparing each entry with every one before it made
     // a cohort's configuration quadratic to read, and it is read for every worker's instance of the plugin.
-    let mut by_subject: BTreeMap<String, Vec<usize>> = BTreeMap::new();
+    let mut by_subject = BySubject::new();
     for (i, item) in items.iter().enumerate() {
         let path = format!("settings[{i}]");
         let raw: RawSetting = nested(item, &path)?;
