@@ -265,13 +265,15 @@ pub(crate) fn whole(cell: &str) -> Option<u64> {
 
 /// Checks that a row splits into the cells `str::split` gives, and that every cell the fast paths read (the
 /// portable [`plain_cell`] and, where the processor has it, [`crate::wide`]) has the value [`value`] gives; the
-/// message says where they differ. Bytes after the line are digits, which must not be read as the last cell's.
+/// message says where they differ. Bytes around the line are digits, which must not be read as a cell's.
 #[cfg(test)]
 pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), String> {
     let decimal_comma = delimiter == Delimiter::Semicolon;
     let d = delimiter.as_char() as u8;
     let expected: Vec<&str> = line.split(delimiter.as_char()).collect();
     let padded = format!("{line}7777777777777777");
+    // Digits before the line too, which must not be read as the first cell's.
+    let framed = format!("{}{padded}", "8".repeat(crate::wide::FRONT));
     if crate::wide::available() {
         let mut ends = Vec::new();
         crate::wide::cell_ends(padded.as_bytes(), line.len(), d, &mut ends)
@@ -292,7 +294,10 @@ pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), 
             .filter(|&(_, end)| end == cell.len())
             .map(|(decimal, _)| decimal);
         let wide = crate::wide::available()
-            .then(|| crate::wide::decimal(&padded.as_bytes()[start..], cell.len()))
+            .then(|| {
+                let end = crate::wide::FRONT + start + cell.len();
+                crate::wide::decimal(framed.as_bytes(), end, cell.len())
+            })
             .flatten();
         for (path, read) in [("portable", portable), ("wide", wide)] {
             if let Some(v) = read.map(Decimal::value)

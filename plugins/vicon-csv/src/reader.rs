@@ -22,6 +22,10 @@ const CHUNK: usize = 1 << 16;
 /// of the last line.
 const SLACK: usize = wide::SLACK;
 
+/// Bytes kept before the first line in the buffer, so that a cell can be read as the sixteen bytes that end
+/// where it ends, even at the start of the buffer.
+const FRONT: usize = wide::FRONT;
+
 /// How to read. The default detects the delimiter.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct ReadOptions {
@@ -77,14 +81,14 @@ pub fn read_from(input: impl Read, name: &str) -> Result<Capture, ReadError> {
 struct Lines<R> {
     input: R,
     buffer: Vec<u8>,
-    /// `buffer[filled..]` is not input.
+    /// `buffer[..FRONT]` and `buffer[filled..]` are not input.
     filled: usize,
     /// The current line without its line ending, and where the next one starts.
     start: usize,
     end: usize,
     next: usize,
     at_end: bool,
-    /// Bytes of input before `buffer`'s first.
+    /// Bytes of input before `buffer[FRONT]`.
     before: u64,
     number: usize,
     /// Whether the current line ended with a newline: a short last row without one is a truncated file.
@@ -95,11 +99,11 @@ impl<R: Read> Lines<R> {
     fn new(input: R) -> Self {
         Lines {
             input,
-            buffer: vec![0; CHUNK + SLACK],
-            filled: 0,
-            start: 0,
-            end: 0,
-            next: 0,
+            buffer: vec![0; FRONT + CHUNK + SLACK],
+            filled: FRONT,
+            start: FRONT,
+            end: FRONT,
+            next: FRONT,
             at_end: false,
             before: 0,
             number: 0,
@@ -109,11 +113,12 @@ impl<R: Read> Lines<R> {
 
     /// Moves the unread rest to the front and reads more after it, growing the buffer when the rest fills it.
     fn refill(&mut self) -> io::Result<()> {
-        if self.next > 0 {
-            self.before += self.next as u64;
-            self.buffer.copy_within(self.next..self.filled, 0);
-            self.filled -= self.next;
-            self.next = 0;
+        if self.next > FRONT {
+            let done = self.next - FRONT;
+            self.before += done as u64;
+            self.buffer.copy_within(self.next..self.filled, FRONT);
+            self.filled -= done;
+            self.next = FRONT;
         }
         // Doubling, so that a long line costs its length in copies, not its length squared.
         if self.buffer.len() - SLACK - self.filled < CHUNK / 2 {
@@ -137,7 +142,23 @@ impl<R: Read> Lines<R> {
         }
     }
 
+    /// The next line, checked to be text.
     fn advance(&mut self) -> Result<bool, (usize, Problem)> {
+        let more = self.advance_unchecked()?;
+        if more && !self.is_text() {
+            return Err((self.number, Problem::NotText));
+        }
+        Ok(more)
+    }
+
+    /// Whether the current line is UTF-8.
+    fn is_text(&self) -> bool {
+        std::str::from_utf8(self.bytes()).is_ok()
+    }
+
+    /// The next line, which may not be text: a data row is checked as its cells are found, which is cheaper
+    /// than a pass of its own.
+    fn advance_unchecked(&mut self) -> Result<bool, (usize, Problem)> {
         let number = self.number + 1;
         let (start, end, newline) = loop {
             let rest = &self.buffer[self.next..self.filled];
@@ -169,29 +190,27 @@ impl<R: Read> Lines<R> {
         // An empty line has nothing to skip, so `skip` never passes `trimmed`.
         self.start = start + skip.min(trimmed);
         self.end = start + trimmed;
-        if std::str::from_utf8(&self.buffer[self.start..self.end]).is_err() {
-            return Err((number, Problem::NotText));
-        }
         Ok(true)
     }
 
-    /// The current line, which [`Lines::advance`] checked is text.
+    /// The current line, which [`Lines::advance`] or [`Lines::is_text`] checked is text.
     fn text(&self) -> &str {
         std::str::from_utf8(self.bytes()).unwrap_or_default()
     }
 
     /// Bytes of input up to the end of the current line.
     fn consumed(&self) -> u64 {
-        self.before + self.next as u64
+        self.before + (self.next - FRONT) as u64
     }
 
     fn bytes(&self) -> &[u8] {
         &self.buffer[self.start..self.end]
     }
 
-    /// The current line and at least [`SLACK`] bytes after it, whatever they are.
-    fn padded(&self) -> &[u8] {
-        &self.buffer[self.start..]
+    /// The buffer and where the current line starts in it: [`FRONT`] bytes before the line and at least
+    /// [`SLACK`] after it, whatever they are.
+    fn window(&self) -> (&[u8], usize) {
+        (&self.buffer, self.start)
     }
 }
 
@@ -443,17 +462,24 @@ impl<R: Read> Parser<'_, R> {
             ends: Vec::with_capacity(header.width + 1),
         };
         let mut jump_reported = false;
-        while self.advance()? {
+        while self
+            .lines
+            .advance_unchecked()
+            .map_err(|(line, problem)| self.error(line, problem))?
+        {
             let bytes = self.lines.bytes();
             // A data row starts with its frame number; only a row that does not can be blank.
-            if !bytes.first().is_some_and(u8::is_ascii_digit)
-                && is_blank(self.lines.text(), Some(delimiter))
-            {
-                break;
+            if !bytes.first().is_some_and(u8::is_ascii_digit) {
+                if !self.lines.is_text() {
+                    return Err(self.here(Problem::NotText));
+                }
+                if is_blank(self.lines.text(), Some(delimiter)) {
+                    break;
+                }
             }
             row(
                 section,
-                self.lines.padded(),
+                self.lines.window(),
                 bytes.len(),
                 self.wide,
                 delimiter,
@@ -507,15 +533,15 @@ fn text(bytes: &[u8]) -> &str {
     std::str::from_utf8(bytes).unwrap_or_default()
 }
 
-/// One data row into the columns. `last` tells a short row at the very end (a truncated file) from one in the
-/// middle.
+/// One data row, `buffer[at..at + len]`, into the columns, after a check that it is text. `last` tells a short
+/// row at the very end (a truncated file) from one in the middle.
 ///
 /// Every delimiter is found first, in one pass over the row, so that each cell is read from known bounds: the
 /// cells' reads then do not wait on one another, and with `wide` each is a few vector steps ([`wide`]).
 #[allow(clippy::too_many_arguments)]
 fn row(
     section: &str,
-    padded: &[u8],
+    (buffer, at): (&[u8], usize),
     len: usize,
     wide: bool,
     delimiter: Delimiter,
@@ -525,7 +551,17 @@ fn row(
 ) -> Result<(), Problem> {
     let mut ends = std::mem::take(&mut columns.ends);
     let d = delimiter.as_char() as u8;
-    if !wide || wide::cell_ends(padded, len, d, &mut ends).is_none() {
+    let padded = &buffer[at..];
+    let ascii = if wide {
+        wide::cell_ends(padded, len, d, &mut ends)
+    } else {
+        None
+    };
+    if ascii != Some(true) && std::str::from_utf8(&padded[..len]).is_err() {
+        columns.ends = ends;
+        return Err(Problem::NotText);
+    }
+    if ascii.is_none() {
         ends.clear();
         ends.extend(
             padded[..len]
@@ -544,7 +580,8 @@ fn row(
     // Reads plain decimals from a column on, for as long as there are; where the next column starts.
     let run = |(from, to): (usize, usize), ends: &[usize], values: &mut [Vec<f64>]| {
         if wide {
-            return wide::plain_run(padded, ends, (from, to), &scale, values);
+            let row = wide::Row { buffer, at, ends };
+            return wide::plain_run(&row, (from, to), &scale, values);
         }
         for column in from..to {
             let start = ends[column - 1] + 1;

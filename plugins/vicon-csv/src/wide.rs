@@ -2,13 +2,20 @@
 //! has them: every delimiter of a row found first, then each cell's digits turned into an integer in a few
 //! vector steps, without a loop over its bytes. Reading numbers was most of the time spent on a file.
 //!
+//! A cell is loaded as the sixteen bytes that end where it ends, so that its last digit is always in the last
+//! lane: the digits need no shuffle into place, only the point taken out. That needs sixteen readable bytes
+//! before every cell's end, which the reader keeps in front of each line ([`FRONT`]).
+//!
 //! Everything here reads exactly what [`grammar::plain_cell`] and [`grammar::value`] read; the tests check it
 //! cell by cell, and [`crate::reader`] uses the portable code where this is not available.
 
 use crate::grammar::Decimal;
 
-/// Bytes that may be read past a line's end: a cell's sixteen bytes from its first.
+/// Bytes that may be read past a line's end by [`cell_ends`].
 pub(crate) const SLACK: usize = 16;
+
+/// Bytes that must be readable before a line's first byte, for [`plain_run`].
+pub(crate) const FRONT: usize = 16;
 
 /// Whether this processor can run the functions below. The standard library remembers the answer, so asking
 /// again costs a load.
@@ -23,14 +30,15 @@ pub(crate) fn available() -> bool {
     }
 }
 
-/// The offset of every `delimiter` in `padded[..len]`, then `len`, into `ends`. `padded` holds at least
-/// [`SLACK`] bytes after `len`. `None` when [`available`] is false.
+/// The offset of every `delimiter` in `padded[..len]`, then `len`, into `ends`, and whether those `len` bytes
+/// are all ASCII (then they are text, and need no other check). `padded` holds at least [`SLACK`] bytes after
+/// `len`. `None` when [`available`] is false.
 pub(crate) fn cell_ends(
     padded: &[u8],
     len: usize,
     delimiter: u8,
     ends: &mut Vec<usize>,
-) -> Option<()> {
+) -> Option<bool> {
     if padded.len() < len + SLACK || !available() {
         return None;
     }
@@ -38,8 +46,7 @@ pub(crate) fn cell_ends(
     {
         // SAFETY: SSE4.1 is present (checked above) and SSE2 is part of x86-64; the loads stay inside
         // `padded`, which holds 16 bytes past `len`.
-        unsafe { x86::cell_ends(padded, len, delimiter, ends) };
-        Some(())
+        Some(unsafe { x86::cell_ends(padded, len, delimiter, ends) })
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -48,18 +55,19 @@ pub(crate) fn cell_ends(
     }
 }
 
-/// The cell `padded[..len]` when it is a plain decimal of at most 15 digits: an optional sign, digits and at
-/// most one point, with at least one digit. `padded` holds at least [`SLACK`] bytes; those past `len` are
-/// ignored. `None` also when [`available`] is false.
+/// The cell `window[end - len..end]` when it is a plain decimal of at most 15 digits: an optional sign,
+/// digits and at most one point, with at least one digit. `window` holds at least 16 bytes up to `end`;
+/// those before the cell are ignored. `None` also when [`available`] is false.
 #[cfg(test)]
-pub(crate) fn decimal(padded: &[u8], len: usize) -> Option<Decimal> {
-    if len == 0 || len > 16 || padded.len() < SLACK || !available() {
+pub(crate) fn decimal(window: &[u8], end: usize, len: usize) -> Option<Decimal> {
+    if len == 0 || len > 16 || end < 16 || window.len() < end || !available() {
         return None;
     }
     #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: SSE4.1 is present; 16 bytes are readable at `padded`.
-        unsafe { x86::decimal(padded, len) }
+        // SAFETY: SSE4.1 is present; the 16 bytes before `end` are inside `window`, and the cell's first
+        // byte is one of them.
+        unsafe { x86::decimal(window.as_ptr().add(end - 16), window[end - len], len) }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -83,29 +91,36 @@ impl Scale<'_> {
     }
 }
 
+/// A row as [`plain_run`] reads it: the line is `buffer[at..]`, with [`FRONT`] readable bytes before it, and
+/// `ends` are its cell ends ([`cell_ends`]), relative to `at`.
+pub(crate) struct Row<'a> {
+    pub buffer: &'a [u8],
+    pub at: usize,
+    pub ends: &'a [usize],
+}
+
 /// Reads the cells of columns `from..to` of a row (0-based, Frame and Sub Frame first) for as long as each is
 /// a plain decimal of at most 16 bytes and 15 digits, pushing its value onto `values[column - 2]`; returns the
-/// first column it left for the general reader, or `to`. `ends` are the row's cell ends ([`cell_ends`]) and
-/// `padded` holds [`SLACK`] bytes past the row. Reads nothing when [`available`] is false.
+/// first column it left for the general reader, or `to`. Reads nothing when [`available`] is false.
 pub(crate) fn plain_run(
-    padded: &[u8],
-    ends: &[usize],
+    row: &Row,
     (from, to): (usize, usize),
     scale: &Scale,
     values: &mut [Vec<f64>],
 ) -> usize {
-    let bounded = to <= ends.len()
-        && ends
-            .get(to.saturating_sub(1))
-            .is_none_or(|&e| padded.len() >= e + SLACK);
-    if from < 2 || from >= to || !bounded || !available() {
+    let columns = to.saturating_sub(2);
+    let fits = to <= row.ends.len()
+        && row.at >= FRONT
+        && values.len() >= columns
+        && scale.exponents.len() >= columns
+        && scale.divisors.len() >= columns;
+    if from < 2 || from >= to || !fits || !available() {
         return from;
     }
     #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: SSE4.1 is present; every cell read ends by `ends[to - 1]`, and `padded` holds 16 bytes
-        // past it.
-        unsafe { x86::plain_run(padded, ends, (from, to), scale, values) }
+        // SAFETY: SSE4.1 is present, and the slices are as long as `x86::plain_run` needs (checked above).
+        unsafe { x86::plain_run(row, (from, to), scale, values) }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -118,27 +133,42 @@ pub(crate) fn plain_run(
 mod x86 {
     use std::arch::x86_64::*;
 
-    use super::Scale;
+    use super::{Row, Scale};
     use crate::grammar::Decimal;
 
-    /// `SHIFT_UP[k]` moves every byte of a vector up by `k` places and fills with zeros (`pshufb` makes a
-    /// lane zero where its index has the top bit set).
-    const SHIFT_UP: [[u8; 16]; 17] = {
-        let mut table = [[0x80u8; 16]; 17];
-        let mut k = 0;
-        while k <= 16 {
-            let mut i = k;
-            while i < 16 {
-                table[k][i] = (i - k) as u8;
-                i += 1;
+    /// `TAIL[n]` selects the last `n` lanes: a cell of `n` bytes in a window that ends where it ends.
+    const TAIL: [[u8; 16]; 17] = {
+        let mut table = [[0u8; 16]; 17];
+        let mut n = 0;
+        while n <= 16 {
+            let mut lane = 16 - n;
+            while lane < 16 {
+                table[n][lane] = 0xFF;
+                lane += 1;
             }
-            k += 1;
+            n += 1;
         }
         table
     };
 
-    const LANES: [u8; 16] = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15];
+    /// `AHEAD[q]` selects the lanes before a point in lane `q`: the digits that move up one place into the
+    /// point's. Without a point (`q` = 16) nothing moves.
+    const AHEAD: [[u8; 16]; 17] = {
+        let mut table = [[0u8; 16]; 17];
+        let mut q = 0;
+        while q < 16 {
+            let mut lane = 0;
+            while lane < q {
+                table[q][lane] = 0xFF;
+                lane += 1;
+            }
+            q += 1;
+        }
+        table
+    };
 
+    /// Returns whether the `len` bytes are all ASCII.
+    ///
     /// # Safety
     /// SSE2 (always on x86-64); `padded` holds at least 16 bytes past `len`.
     #[target_feature(enable = "sse2")]
@@ -147,68 +177,110 @@ mod x86 {
         len: usize,
         delimiter: u8,
         ends: &mut Vec<usize>,
-    ) {
+    ) -> bool {
         ends.clear();
+        // Room for a delimiter in every byte, so that the loop below needs no check per delimiter.
+        ends.reserve(len + 1);
+        let out = ends.as_mut_ptr();
+        let mut found = 0;
         let spread = _mm_set1_epi8(delimiter as i8);
+        let mut high = 0u32;
         let mut at = 0;
         while at < len {
             // SAFETY: `at < len` and `padded` holds 16 bytes past `len`.
             let chunk = unsafe { _mm_loadu_si128(padded.as_ptr().add(at).cast()) };
             let mut hits = _mm_movemask_epi8(_mm_cmpeq_epi8(chunk, spread)) as u32;
+            let mut top = _mm_movemask_epi8(chunk) as u32;
             if len - at < 16 {
-                hits &= (1 << (len - at)) - 1;
+                let inside = (1 << (len - at)) - 1;
+                hits &= inside;
+                top &= inside;
             }
+            high |= top;
             while hits != 0 {
-                ends.push(at + hits.trailing_zeros() as usize);
+                // SAFETY: at most one delimiter per byte of `len`, and `len + 1` places were reserved.
+                unsafe { out.add(found).write(at + hits.trailing_zeros() as usize) };
+                found += 1;
                 hits &= hits - 1;
             }
             at += 16;
         }
-        ends.push(len);
+        // SAFETY: as above; the `found` places before it are written.
+        unsafe {
+            out.add(found).write(len);
+            ends.set_len(found + 1);
+        }
+        high == 0
     }
 
     /// # Safety
-    /// SSE4.1; `padded` holds 16 bytes past `ends[to - 1]`, and `2 <= from < to <= ends.len()`.
+    /// SSE4.1; `2 <= from < to <= row.ends.len()`, `row.at >= 16`, and `values`, `scale.exponents` and
+    /// `scale.divisors` hold at least `to - 2` entries.
     #[target_feature(enable = "sse4.1")]
     pub(super) unsafe fn plain_run(
-        padded: &[u8],
-        ends: &[usize],
+        row: &Row,
         (from, to): (usize, usize),
         scale: &Scale,
         values: &mut [Vec<f64>],
     ) -> usize {
+        let base = row.buffer.as_ptr();
+        let limit = row.buffer.len();
         for column in from..to {
-            let start = ends[column - 1] + 1;
-            let len = ends[column] - start;
-            if len == 0 || len > 16 {
+            // SAFETY: `column < to <= ends.len()` and `column >= 2`.
+            let (previous, end) = unsafe {
+                (
+                    *row.ends.get_unchecked(column - 1),
+                    *row.ends.get_unchecked(column),
+                )
+            };
+            let end = row.at + end;
+            let len = end.wrapping_sub(row.at + previous + 1);
+            if len.wrapping_sub(1) >= 16 || end > limit {
                 return column;
             }
-            // SAFETY: the cell starts before `ends[to - 1]`, so 16 bytes are readable from it.
-            let Some(d) = (unsafe { decimal(&padded[start..], len) }) else {
+            // SAFETY: `16 <= row.at <= end <= limit` and `1 <= len <= 16`, so the 16 bytes before `end`, the
+            // cell's among them, are inside `buffer`.
+            let Some(d) = (unsafe { decimal(base.add(end - 16), *base.add(end - len), len) })
+            else {
                 return column;
             };
-            values[column - 2].push(scale.value(d, column - 2));
+            let i = column - 2;
+            // SAFETY: `i < to - 2`, within all three (the caller's contract).
+            let v = unsafe {
+                match *scale.exponents.get_unchecked(i) {
+                    Some(e) => d.over_power_of_ten(e),
+                    None => d.value() / *scale.divisors.get_unchecked(i),
+                }
+            };
+            unsafe { values.get_unchecked_mut(i) }.push(v);
         }
         to
     }
 
+    /// The cell of `len` bytes that ends at `window + 16`; `first` is its first byte.
+    ///
     /// # Safety
-    /// SSE4.1; `padded` holds at least 16 bytes; `1 <= len <= 16`.
+    /// SSE4.1; 16 bytes are readable at `window`; `1 <= len <= 16`.
     #[target_feature(enable = "sse4.1")]
     #[inline]
-    pub(super) unsafe fn decimal(padded: &[u8], len: usize) -> Option<Decimal> {
-        // SAFETY: 16 readable bytes (the caller's contract).
-        let text = unsafe { _mm_loadu_si128(padded.as_ptr().cast()) };
+    pub(super) unsafe fn decimal(window: *const u8, first: u8, len: usize) -> Option<Decimal> {
+        // SAFETY: 16 readable bytes (the caller's contract); the tables are 16 bytes a row, and `len` and
+        // the point's lane are at most 16.
+        let (text, tail) = unsafe {
+            (
+                _mm_loadu_si128(window.cast()),
+                _mm_loadu_si128(TAIL.as_ptr().add(len).cast()),
+            )
+        };
         let values = _mm_sub_epi8(text, _mm_set1_epi8(b'0' as i8));
         // A digit's value is at most 9 as an unsigned byte; every other byte is more.
         let is_digit = _mm_cmpeq_epi8(_mm_min_epu8(values, _mm_set1_epi8(9)), values);
-        let inside = (1u32 << len) - 1;
+        let inside = 0xFFFF & (0xFFFF << (16 - len));
         let digits = _mm_movemask_epi8(is_digit) as u32 & inside;
         let points =
             _mm_movemask_epi8(_mm_cmpeq_epi8(text, _mm_set1_epi8(b'.' as i8))) as u32 & inside;
-        let first = padded[0];
         let negative = first == b'-';
-        let sign = u32::from(negative || first == b'+');
+        let sign = u32::from(negative || first == b'+') << (16 - len);
         // Every byte a digit, the point or a leading sign; one point at most; one digit at least, and not
         // sixteen (15 fit a double exactly).
         if digits | points | sign != inside
@@ -218,30 +290,17 @@ mod x86 {
         {
             return None;
         }
-        let point = if points == 0 {
-            len as u32
-        } else {
-            points.trailing_zeros()
-        };
+        // The point's lane, 16 without one.
+        let point = (points | 0x1_0000).trailing_zeros() as usize;
+        // SAFETY: `point <= 16`.
+        let ahead = unsafe { _mm_loadu_si128(AHEAD.as_ptr().add(point).cast()) };
         // The digits before the point move up one place, into the point's: the digits are then one run
-        // that ends at `end`, the point dropped. Without a point there is nothing to close, and the run ends
-        // one place later.
-        let end = len as u32 + u32::from(points == 0);
-        if end > 16 {
-            return None;
-        }
-        // SAFETY (both loads): constant tables of 16 bytes.
-        let lanes = unsafe { _mm_loadu_si128(LANES.as_ptr().cast()) };
-        let before = _mm_cmpgt_epi8(_mm_set1_epi8(point as i8), lanes);
-        let values = _mm_and_si128(values, is_digit);
-        let values = _mm_and_si128(values, _mm_cmpgt_epi8(_mm_set1_epi8(len as i8), lanes));
+        // that ends in the last lane, with zeros in front of it, which read as leading zeros.
+        let digits_only = _mm_and_si128(_mm_and_si128(values, is_digit), tail);
         let run = _mm_or_si128(
-            _mm_slli_si128::<1>(_mm_and_si128(values, before)),
-            _mm_andnot_si128(before, values),
+            _mm_slli_si128::<1>(_mm_and_si128(digits_only, ahead)),
+            _mm_andnot_si128(ahead, digits_only),
         );
-        // Moved up to the top lane, the run has zeros in front of it, which read as leading zeros.
-        let shift = unsafe { _mm_loadu_si128(SHIFT_UP[16 - end as usize].as_ptr().cast()) };
-        let run = _mm_shuffle_epi8(run, shift);
         // Pairs of digits, then pairs of pairs, then of quads: each lane's first digit is the more
         // significant, so its weight is the larger.
         let pairs = _mm_maddubs_epi16(run, _mm_set1_epi16(0x010A));
@@ -252,14 +311,9 @@ mod x86 {
         let low = _mm_extract_epi32::<1>(eights) as u32 as u64;
         // At most 15 digits: below 2^53, exact as a double.
         let magnitude = (high * 100_000_000 + low) as i64 as f64;
-        let after_point = if points == 0 {
-            0
-        } else {
-            len as u32 - point - 1
-        };
         Some(Decimal::new(
             if negative { -magnitude } else { magnitude },
-            after_point as usize,
+            15 - point.min(15),
         ))
     }
 }
@@ -269,12 +323,14 @@ mod tests {
     use super::*;
     use crate::grammar::{self, Decimal};
 
-    /// The vector reading of `cell`, with whatever bytes after it.
-    fn read(cell: &str, after: &[u8]) -> Option<Decimal> {
-        let mut padded = cell.as_bytes().to_vec();
-        padded.extend_from_slice(after);
-        padded.resize(padded.len().max(cell.len() + SLACK), b'7');
-        decimal(&padded, cell.len())
+    /// The vector reading of `cell`, with whatever bytes before and after it.
+    fn read(before: &[u8], cell: &str, after: &[u8]) -> Option<Decimal> {
+        let mut window = vec![b'8'; FRONT];
+        window.extend_from_slice(before);
+        window.extend_from_slice(cell.as_bytes());
+        let end = window.len();
+        window.extend_from_slice(after);
+        decimal(&window, end, cell.len())
     }
 
     #[test]
@@ -316,9 +372,12 @@ mod tests {
             "9/",
             ":9",
         ];
-        for cell in cells {
+        // What comes before a cell (another cell, a delimiter, digits, a point or a sign) must not be
+        // read as part of it.
+        let befores: [&[u8]; 5] = [b"", b",", b"12345678901234567", b"-.", b"+"];
+        for (cell, before) in cells.into_iter().flat_map(|c| befores.map(|b| (c, b))) {
             for after in [&b","[..], b"\n", b"99999999", b"........"] {
-                let fast = read(cell, after).map(Decimal::value);
+                let fast = read(before, cell, after).map(Decimal::value);
                 let general = grammar::value(cell, false);
                 match fast {
                     Some(v) => assert_eq!(
@@ -352,15 +411,20 @@ mod tests {
             ",,",
             "1.5,-2.25,é,x",
             "12345678901234567,1,,,,,,,,,,,,,,,,,2",
+            "1,2,3,4,5,6,7,8,9,10,11,12,13,é",
+            "0123456789abcdeé",
         ] {
-            let mut padded = line.as_bytes().to_vec();
-            // Delimiters after the line must not be found.
-            padded.extend_from_slice(&[b','; 20]);
-            let mut ends = Vec::new();
-            cell_ends(&padded, line.len(), b',', &mut ends).expect("available");
-            let mut expected: Vec<usize> = line.match_indices(',').map(|(i, _)| i).collect();
-            expected.push(line.len());
-            assert_eq!(ends, expected, "{line:?}");
+            // Delimiters and bytes that are not ASCII after the line must not count.
+            for after in [b',', 0xC3] {
+                let mut padded = line.as_bytes().to_vec();
+                padded.extend_from_slice(&[after; 20]);
+                let mut ends = Vec::new();
+                let ascii = cell_ends(&padded, line.len(), b',', &mut ends).expect("available");
+                let mut expected: Vec<usize> = line.match_indices(',').map(|(i, _)| i).collect();
+                expected.push(line.len());
+                assert_eq!(ends, expected, "{line:?}");
+                assert_eq!(ascii, line.is_ascii(), "{line:?}");
+            }
         }
     }
 }

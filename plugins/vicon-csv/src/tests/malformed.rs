@@ -200,6 +200,24 @@ fn malformed_files_are_refused_with_the_line() {
             "not UTF-8",
         ),
         (
+            "bytes that are not UTF-8 at the end of a data row",
+            [with_header(ROW), b"2,0,1,2,3,4,5,6\xc3\n".to_vec()].concat(),
+            Some(7),
+            "not UTF-8",
+        ),
+        (
+            "a row that is not UTF-8 and does not start with a frame",
+            [with_header(ROW), b"\xff,0,1,2,3,4,5,6\n".to_vec()].concat(),
+            Some(7),
+            "not UTF-8",
+        ),
+        (
+            "a data cell of text that is not ASCII",
+            with_header(&format!("{ROW}2,0,1,2,3,4,5,\u{e9}\n")),
+            Some(7),
+            "found \"\u{e9}\"",
+        ),
+        (
             "no Trajectories section",
             b"Devices\n1000\n,,EMG\nFrame,Sub Frame,V\n,,V\n1,0,0.5\n\nModel Outputs\n100\n,,S:X,,\nFrame,Sub Frame,X,Y,Z\n,,deg,deg,deg\n1,0,1,2,3\n".to_vec(),
             None,
