@@ -251,6 +251,19 @@ pub(crate) fn plain_cell(bytes: &[u8], delimiter: u8) -> Option<(Decimal, usize)
     Some((decimal, end))
 }
 
+/// A frame or sub-frame number as Nexus writes it, one to 19 ASCII digits and nothing else; `None` for
+/// anything else, which [`whole`] then reads. Every data row has two, and going through text and the
+/// standard parser for them cost more than the rest of the row's bookkeeping.
+pub(crate) fn digits(cell: &[u8]) -> Option<u64> {
+    if cell.is_empty() || cell.len() > 19 {
+        return None;
+    }
+    // Nineteen digits are below 10^19 < 2^64, so this cannot overflow.
+    cell.iter().try_fold(0u64, |n, &b| {
+        b.is_ascii_digit().then(|| n * 10 + u64::from(b - b'0'))
+    })
+}
+
 /// Frame and sub-frame numbers. Some re-saved files write `12.0`, so an integral float is accepted too.
 pub(crate) fn whole(cell: &str) -> Option<u64> {
     let cell = cell.trim_ascii();
@@ -435,6 +448,21 @@ mod tests {
         assert_eq!(whole("12.5"), None);
         assert_eq!(whole("-1"), None);
         assert_eq!(whole(""), None);
+    }
+
+    #[test]
+    fn plain_digits_read_as_whole_reads_them() {
+        for cell in ["0", "7", "12", "0012", "1234567", "9999999999999999999"] {
+            assert_eq!(digits(cell.as_bytes()), whole(cell), "{cell}");
+        }
+        assert_eq!(
+            digits(b"18446744073709551615"),
+            None,
+            "twenty digits go to `whole`"
+        );
+        for cell in ["", " 12", "12 ", "12.0", "-1", "+1", "1e3", "\u{663}"] {
+            assert_eq!(digits(cell.as_bytes()), None, "{cell:?}");
+        }
     }
 
     #[test]

@@ -615,8 +615,8 @@ fn row_cells(
         let start = if i == 0 { 0 } else { ends[i - 1] + 1 };
         &line[start..ends[i]]
     };
-    let frame_cell = text(cell(0));
-    let Some(frame) = whole(frame_cell) else {
+    let Some(frame) = grammar::digits(cell(0)).or_else(|| whole(text(cell(0)))) else {
+        let frame_cell = text(cell(0));
         let (alone_name, alone) = lone_cell(text(line), Some(delimiter));
         return Err(if alone && !alone_name.is_empty() {
             Problem::MissingBlank {
@@ -646,11 +646,11 @@ fn row_cells(
     if found < 2 {
         return Err(short(found));
     }
-    let sub_cell = text(cell(1));
-    let sub_frame = whole(sub_cell)
+    let sub_frame = grammar::digits(cell(1))
+        .or_else(|| whole(text(cell(1))))
         .and_then(|s| u32::try_from(s).ok())
         .ok_or_else(|| Problem::BadSubFrame {
-            found: quote(sub_cell),
+            found: quote(text(cell(1))),
         })?;
 
     // Nearly every cell is a plain decimal, read in runs; the general reader takes the rest, one at a time,

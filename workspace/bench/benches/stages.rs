@@ -150,11 +150,20 @@ fn stages(c: &mut Criterion) {
     });
     let filter = LowPass::new(4, 4.0, study.rate_hz);
     let raw = markers_only(&study, &captured);
+    // Filled as a trial fills them before filtering, so that the columns are whole and go through in step.
+    let filled: Vec<(String, Vec<f64>)> = gappy
+        .iter()
+        .map(|(n, v)| {
+            let mut v = v.clone();
+            gaps::fill(&mut v, 10);
+            (n.clone(), v)
+        })
+        .collect();
     g.bench_function("low-pass filter (24 columns)", |b| {
         b.iter_batched(
-            || raw.clone(),
+            || filled.clone(),
             |mut cols| {
-                // As a trial filters them: four columns at a time, in step.
+                // As a trial filters them: columns without gaps in step, eight or four at a time.
                 let mut views: Vec<&mut [f64]> =
                     cols.iter_mut().map(|(_, v)| v.as_mut_slice()).collect();
                 filter.apply_columns(&mut views);
