@@ -455,9 +455,7 @@ impl<R: Read> Parser<'_, R> {
         let mut columns = Columns {
             frame: Vec::new(),
             sub_frame: Vec::new(),
-            values: (2..header.width)
-                .map(|_| Vec::with_capacity(1024))
-                .collect(),
+            values: (2..header.width).map(|_| Vec::new()).collect(),
             empty_cells: 0,
             ends: Vec::with_capacity(header.width + 1),
         };
@@ -477,6 +475,25 @@ impl<R: Read> Parser<'_, R> {
                     break;
                 }
             }
+            if columns.frame.is_empty() {
+                // Rows of a section are about as long as its first, unless that one is mostly gaps: at least
+                // eight bytes a cell are assumed, so that a file of short cells costs a doubling rather than a
+                // file of long ones several times its size in memory. Reserved before the first row, so that
+                // no column is allocated twice.
+                let rows = match self.size {
+                    Some(size) => {
+                        let row = (bytes.len() as u64 + 1).max(8 * header.width as u64);
+                        let rest = size.saturating_sub(self.lines.consumed() - bytes.len() as u64);
+                        (rest / row + 1) as usize
+                    }
+                    None => 1024,
+                };
+                columns.frame.reserve(rows);
+                columns.sub_frame.reserve(rows);
+                for v in &mut columns.values {
+                    v.reserve(rows);
+                }
+            }
             row(
                 section,
                 self.lines.window(),
@@ -489,21 +506,6 @@ impl<R: Read> Parser<'_, R> {
             )
             .map_err(|p| self.here(p))?;
             let n = columns.frame.len();
-            if n == 1
-                && let Some(size) = self.size
-            {
-                // Rows of a section are about as long as its first, unless that one is mostly gaps: at least
-                // eight bytes a cell are assumed, so that a file of short cells costs a doubling rather than a
-                // file of long ones several times its size in memory.
-                let row = (bytes.len() as u64 + 1).max(8 * header.width as u64);
-                let rows = size.saturating_sub(self.lines.consumed()) / row + 1;
-                let rows = rows as usize;
-                columns.frame.reserve(rows);
-                columns.sub_frame.reserve(rows);
-                for v in &mut columns.values {
-                    v.reserve(rows);
-                }
-            }
             if n >= 2 && !jump_reported {
                 let (f0, s0) = (columns.frame[n - 2], columns.sub_frame[n - 2]);
                 let (f1, s1) = (columns.frame[n - 1], columns.sub_frame[n - 1]);
