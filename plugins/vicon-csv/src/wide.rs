@@ -111,6 +111,7 @@ pub(crate) fn plain_run(
     let columns = to.saturating_sub(2);
     let fits = to <= row.ends.len()
         && row.at >= FRONT
+        && row.at <= row.buffer.len()
         && values.len() >= columns
         && scale.exponents.len() >= columns
         && scale.divisors.len() >= columns;
@@ -214,8 +215,9 @@ mod x86 {
     }
 
     /// # Safety
-    /// SSE4.1; `2 <= from < to <= row.ends.len()`, `row.at >= 16`, and `values`, `scale.exponents` and
-    /// `scale.divisors` hold at least `to - 2` entries.
+    /// SSE4.1; `2 <= from < to <= row.ends.len()`, `16 <= row.at <= row.buffer.len()`, and `values`,
+    /// `scale.exponents` and `scale.divisors` hold at least `to - 2` entries. `row.ends` may hold anything:
+    /// each cell's bounds are checked before it is read.
     #[target_feature(enable = "sse4.1")]
     pub(super) unsafe fn plain_run(
         row: &Row,
@@ -224,7 +226,7 @@ mod x86 {
         values: &mut [Vec<f64>],
     ) -> usize {
         let base = row.buffer.as_ptr();
-        let limit = row.buffer.len();
+        let span = row.buffer.len() - row.at;
         for column in from..to {
             // SAFETY: `column < to <= ends.len()` and `column >= 2`.
             let (previous, end) = unsafe {
@@ -233,13 +235,16 @@ mod x86 {
                     *row.ends.get_unchecked(column),
                 )
             };
-            let end = row.at + end;
-            let len = end.wrapping_sub(row.at + previous + 1);
-            if len.wrapping_sub(1) >= 16 || end > limit {
+            if end > span {
                 return column;
             }
-            // SAFETY: `16 <= row.at <= end <= limit` and `1 <= len <= 16`, so the 16 bytes before `end`, the
-            // cell's among them, are inside `buffer`.
+            let end = row.at + end;
+            let len = end.wrapping_sub(row.at.wrapping_add(previous).wrapping_add(1));
+            if len.wrapping_sub(1) >= 16 {
+                return column;
+            }
+            // SAFETY: `16 <= row.at <= end <= buffer.len()` and `1 <= len <= 16`, so the 16 bytes before
+            // `end`, the cell's among them, are inside `buffer`.
             let Some(d) = (unsafe { decimal(base.add(end - 16), *base.add(end - len), len) })
             else {
                 return column;
@@ -396,6 +401,61 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_run_stops_at_the_first_cell_it_cannot_read_and_at_bounds_that_make_no_sense() {
+        if !available() {
+            return;
+        }
+        let line = b"1,0,12.5,-3,x,4";
+        let mut buffer = vec![b'9'; FRONT];
+        buffer.extend_from_slice(line);
+        buffer.extend_from_slice(&[b'7'; SLACK]);
+        let mut ends = Vec::new();
+        cell_ends(&buffer[FRONT..], line.len(), b',', &mut ends).expect("available");
+        let exponents = [Some(3), Some(0), Some(0), Some(0)];
+        let divisors = [1000.0, 1.0, 1.0, 1.0];
+        let scale = Scale {
+            exponents: &exponents,
+            divisors: &divisors,
+        };
+        let mut values = vec![Vec::new(); 4];
+        let row = Row {
+            buffer: &buffer,
+            at: FRONT,
+            ends: &ends,
+        };
+        assert_eq!(plain_run(&row, (2, 6), &scale, &mut values), 4);
+        assert_eq!(values[0], [0.0125]);
+        assert_eq!(values[1], [-3.0]);
+        assert!(values[2].is_empty());
+        // Ends past the buffer, running backwards or wrapping round are declined, not read.
+        for hostile in [
+            vec![0, 2, usize::MAX, 9],
+            vec![0, 2, 900, 9],
+            vec![0, 8, 3, 9],
+            vec![0, usize::MAX, 5, 9],
+        ] {
+            let row = Row {
+                buffer: &buffer,
+                at: FRONT,
+                ends: &hostile,
+            };
+            let mut values = vec![Vec::new(); 4];
+            assert_eq!(
+                plain_run(&row, (2, 4), &scale, &mut values),
+                2,
+                "{hostile:?}"
+            );
+        }
+        // A row without room in front of it is left to the general reader.
+        let row = Row {
+            buffer: &buffer[FRONT - 1..],
+            at: 1,
+            ends: &ends,
+        };
+        assert_eq!(plain_run(&row, (2, 6), &scale, &mut values), 2);
     }
 
     #[test]
