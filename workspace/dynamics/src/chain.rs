@@ -196,20 +196,62 @@ impl Chain {
     fn mass_matrix_at(&self, pose: &Pose) -> Matrix2<f64> {
         // The three distinct entries of the symmetric M, summed in locals: accumulated in a matrix indexed
         // by the body's frame, they went through memory on every body.
-        let (mut uu, mut uf, mut ff) = (0.0, 0.0, 0.0);
+        let mut m = (0.0, 0.0, 0.0);
+        for body in &self.bodies {
+            Self::add_mass(&mut m, body, &self.jacobian_at(&body.com, pose));
+        }
+        Matrix2::new(m.0, m.1, m.1, m.2)
+    }
+
+    /// One body's share of M's entries (uu, uf, ff), given the Jacobian at its centre of mass.
+    #[inline(always)]
+    fn add_mass(m: &mut (f64, f64, f64), body: &Body, j: &Matrix2<f64>) {
+        let (ju, jf) = (j.column(0), j.column(1));
+        m.0 += body.mass * ju.dot(&ju);
+        m.1 += body.mass * ju.dot(&jf);
+        m.2 += body.mass * jf.dot(&jf);
+        match Self::rotation_index(body.com.frame) {
+            Some(0) => m.0 += body.inertia,
+            Some(_) => m.2 += body.inertia,
+            None => {}
+        }
+    }
+
+    /// One body's velocity terms m Jᵀ(J̇θ̇).
+    #[inline(always)]
+    fn body_velocity_terms(
+        &self,
+        body: &Body,
+        j: &Matrix2<f64>,
+        pose: &Pose,
+        qd: &Vector2<f64>,
+    ) -> Vector2<f64> {
+        body.mass * j.transpose() * self.bias_acceleration(&body.com, pose, qd)
+    }
+
+    /// One body's gravity forces m g Jᵀŷ.
+    #[inline(always)]
+    fn body_gravity(&self, body: &Body, j: &Matrix2<f64>) -> Vector2<f64> {
+        body.mass * j.transpose() * Vector2::new(0.0, self.gravity)
+    }
+
+    /// M, the velocity terms and the gravity forces in one pass over the bodies, each body's Jacobian found
+    /// once instead of three times; each sum is taken in the same order as by its own function, so the values
+    /// are the same to the bit.
+    fn body_terms_at(
+        &self,
+        pose: &Pose,
+        qd: &Vector2<f64>,
+    ) -> (Matrix2<f64>, Vector2<f64>, Vector2<f64>) {
+        let mut m = (0.0, 0.0, 0.0);
+        let (mut velocity, mut gravity) = (Vector2::zeros(), Vector2::zeros());
         for body in &self.bodies {
             let j = self.jacobian_at(&body.com, pose);
-            let (ju, jf) = (j.column(0), j.column(1));
-            uu += body.mass * ju.dot(&ju);
-            uf += body.mass * ju.dot(&jf);
-            ff += body.mass * jf.dot(&jf);
-            match Self::rotation_index(body.com.frame) {
-                Some(0) => uu += body.inertia,
-                Some(_) => ff += body.inertia,
-                None => {}
-            }
+            Self::add_mass(&mut m, body, &j);
+            velocity += self.body_velocity_terms(body, &j, pose, qd);
+            gravity += self.body_gravity(body, &j);
         }
-        Matrix2::new(uu, uf, uf, ff)
+        (Matrix2::new(m.0, m.1, m.1, m.2), velocity, gravity)
     }
 
     pub fn velocity_terms(&self, q: &Vector2<f64>, qd: &Vector2<f64>) -> Vector2<f64> {
@@ -218,8 +260,7 @@ impl Chain {
 
     fn velocity_terms_at(&self, pose: &Pose, qd: &Vector2<f64>) -> Vector2<f64> {
         self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
-            let j = self.jacobian_at(&body.com, pose);
-            acc + body.mass * j.transpose() * self.bias_acceleration(&body.com, pose, qd)
+            acc + self.body_velocity_terms(body, &self.jacobian_at(&body.com, pose), pose, qd)
         })
     }
 
@@ -228,9 +269,8 @@ impl Chain {
     }
 
     fn gravity_forces_at(&self, pose: &Pose) -> Vector2<f64> {
-        let up = Vector2::new(0.0, self.gravity);
         self.bodies.iter().fold(Vector2::zeros(), |acc, body| {
-            acc + body.mass * self.jacobian_at(&body.com, pose).transpose() * up
+            acc + self.body_gravity(body, &self.jacobian_at(&body.com, pose))
         })
     }
 
@@ -312,7 +352,8 @@ impl Chain {
     /// What a device model reports at one sample: [`Chain::joint_torques`], [`Chain::inertia_along`] `s`, and
     /// `bare`'s inertia along `s` (the arm without the device, for the device's share), with the same values
     /// as the three calls. Asked apart, they took each link's sine and cosine three times and this chain's
-    /// mass matrix twice, and the trigonometry was the largest part of a model's time.
+    /// mass matrix twice, and the trigonometry was the largest part of a model's time; here each body's
+    /// Jacobian is also found once for M, the velocity terms and gravity ([`Chain::body_terms_at`]).
     pub fn sample(
         &self,
         bare: &Chain,
@@ -320,10 +361,10 @@ impl Chain {
         s: &Vector2<f64>,
     ) -> Sample {
         let pose = Pose::of(q);
-        let m = self.mass_matrix_at(&pose);
+        let (m, velocity, gravity) = self.body_terms_at(&pose, qd);
         let parts = ForceParts {
-            inertial: m * qdd + self.velocity_terms_at(&pose, qd),
-            gravity: self.gravity_forces_at(&pose),
+            inertial: m * qdd + velocity,
+            gravity,
             spring: self.spring_forces_at(&pose),
         };
         Sample {
