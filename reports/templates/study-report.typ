@@ -44,12 +44,74 @@
 )
 #set text(font: "Libertinus Serif", size: 10.5pt, lang: "en")
 #set par(justify: true)
+// Lists and captions are set ragged-right: justified, each of their paragraphs goes through Typst's optimising line
+// breaker, which was a twentieth of the whole render.
+#show list: set par(justify: false)
+#show figure.caption: set par(justify: false)
 #set heading(numbering: "1.")
 #show heading.where(level: 1): set block(above: 1.4em, below: 0.8em)
 // Cells are short: neither justified nor hyphenated, which also spares them the optimising line breaker.
 #show table: set text(size: 8.5pt, hyphenate: false)
 #show table: set par(justify: false)
-#set table(stroke: (x, y) => if y == 0 { (bottom: 0.6pt) } else { none }, inset: (x: 4pt, y: 3pt))
+#let cell-inset = (x: 4pt, y: 3pt)
+#set table(stroke: (x, y) => if y == 0 { (bottom: 0.6pt) } else { none }, inset: cell-inset)
+// A table whose tracks are sized here rather than by Typst's `auto`, which lays every cell out three times: once to
+// size its column, once to size its row, once to place it. The tables are most of the report's layout. The sizes
+// are those `auto` would give: a column as wide as its widest cell, and when the table is wider than the space, the
+// columns wider than a fair share shrunk to it (Typst's rule); every body row one line high. A table where a body
+// cell would wrap, or is not one line high, is left to `auto`. Measuring is a layout too, so each column is measured
+// once, as one paragraph of its cells' lines; in a column of plain strings, each distinct line once after every
+// digit is made a 0 (Libertinus Serif's digits share one width), so that a column of numbers is a few lines. Typst's
+// script costs thousands of instructions an operation, so nothing here loops over the cells.
+#let digit = regex("[0-9]")
+#let sized-table(align: auto, header: (), cells: ()) = layout(space => {
+  let n = header.len()
+  let in-cell(c) = {
+    set par(justify: false)
+    text(size: 8.5pt, hyphenate: false, c)
+  }
+  let plain = table(columns: n, align: align, table.header(..header), ..cells)
+  if n == 0 or cells.len() == 0 or calc.rem(cells.len(), n) != 0 { return plain }
+  let k = calc.quo(cells.len(), n)
+  // A line of text is as high as its font's cap height over the baseline, whatever its characters.
+  let line = measure(in-cell("0")).height
+  let leading = measure(in-cell("0\n0")).height - 2 * line
+  let columns = array.zip(..cells.chunks(n))
+  // Libertinus Serif's digits share one width, so a column of plain strings is measured with every digit made a
+  // 0 and each resulting line once: a column of numbers becomes a few lines.
+  let body = columns.map(c => {
+    let j = c.join("\n")
+    if type(j) != str { return measure(in-cell(c.join(linebreak()))) }
+    let lines = j.replace(digit, "0").split("\n")
+    // A string with a line break of its own is more than a line high.
+    if lines.len() != k { return none }
+    let m = measure(in-cell(lines.dedup().join("\n")))
+    (width: m.width, height: k * line + (k - 1) * leading)
+  })
+  if body.any(b => b == none or b.height > k * line + (k - 1) * leading + 0.01pt) { return plain }
+  let natural = range(n).map(x => calc.max(measure(in-cell(header.at(x))).width, body.at(x).width) + 2 * cell-inset.x)
+  // A cell wider than the whole space wraps even while Typst measures its column.
+  if natural.any(w => w > space.width) { return plain }
+  let widths = natural
+  if natural.sum() > space.width {
+    let (fair, last, left, overlarge, changed) = (0pt, -1pt, space.width, n, true)
+    while changed and overlarge > 0 {
+      changed = false
+      last = fair
+      fair = left / overlarge
+      for w in natural {
+        if w <= fair and w > last {
+          left -= w
+          overlarge -= 1
+          changed = true
+        }
+      }
+    }
+    widths = natural.map(w => calc.min(w, fair))
+    if range(n).any(x => body.at(x).width + 2 * cell-inset.x > widths.at(x)) { return plain }
+  }
+  table(columns: widths, rows: (auto, line + 2 * cell-inset.y), align: align, table.header(..header), ..cells)
+})
 #show figure.caption: set text(size: 9pt)
 
 #align(center)[
@@ -68,11 +130,11 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 
 = Subjects
 #figure(
-  table(
-    columns: 10,
+  kind: table,
+  sized-table(
     align: (left, left, right, left, right, right, right, right, right, left),
-    table.header[Subject][Sex][Body mass (kg)][Segment][Length (mm)][Mass (kg)][COM ratio][Gyration ratio][$I_"cm"$ (kg·m²)][Source],
-    ..data.subjects.map(s => (
+    header: ([Subject], [Sex], [Body mass (kg)], [Segment], [Length (mm)], [Mass (kg)], [COM ratio], [Gyration ratio], [$I_"cm"$ (kg·m²)], [Source]),
+    cells: data.subjects.map(s => (
       (s.id, s.sex, num(s.body_mass_kg, digits: 0), "upper arm", num(s.upper_arm.length_mm, digits: 0), num(s.upper_arm.mass_kg), num(s.upper_arm.com_ratio, digits: 4), num(s.upper_arm.gyration_ratio, digits: 3), num(s.upper_arm.inertia_kg_m2, digits: 5), if s.defaulted.len() == 0 [given] else if s.defaulted.len() == 6 /* every mass and ratio of both segments: all a protocol can leave out */ [de Leva (1996)] else [#s.defaulted.join(", ") from de Leva (1996)]),
       ([], [], [], "forearm", num(s.forearm.length_mm, digits: 0), num(s.forearm.mass_kg), num(s.forearm.com_ratio, digits: 4), num(s.forearm.gyration_ratio, digits: 3), num(s.forearm.inertia_kg_m2, digits: 5), []),
     )).flatten(),
@@ -88,11 +150,11 @@ Conditions: #data.methods.exercises.map(e => e.name).join(", ") with #data.metho
 *Repetitions.* Repetitions are cycles of the driving coordinate above 25 % of the target range. Onset and offset are where the angle is within 2 % of the rep's range of its resting value; lift runs from onset to the top, lower from the top to offset. A rep is valid when it covers at least #num(100 * data.methods.min_range_fraction, digits: 0) % of the target range, lifts in #num(data.methods.lift_s.at(0), digits: 1)–#num(data.methods.lift_s.at(1), digits: 1) s, lowers in #num(data.methods.lower_s.at(0), digits: 1)–#num(data.methods.lower_s.at(1), digits: 1) s and has no missing samples. The first #data.methods.analysed valid reps are used, falling back to later reps when an early one is invalid. Each rep is time-normalised to #data.methods.normalise_points points. #for e in data.methods.exercises.filter(e => e.own_validity != none) [The #e.name sets its own rules: #e.own_validity. ]
 
 #figure(
-  table(
-    columns: 5,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, right),
-    table.header[Exercise][Movement][Plane and joint][Target range (°)][Lift / lower (s)],
-    ..data.methods.exercises.map(e => (e.name, raw(e.movement), if e.movement == "lateral_raise" [frontal, shoulder abd-add] else if e.movement == "front_raise" [sagittal, shoulder flx-ext] else if e.movement == "curl" [sagittal, elbow flx-ext] else [–], num(e.range_deg.at(0), digits: 0) + "–" + num(e.range_deg.at(1), digits: 0), num(e.lift_s, digits: 1) + " / " + num(e.lower_s, digits: 1))).flatten(),
+    header: ([Exercise], [Movement], [Plane and joint], [Target range (°)], [Lift / lower (s)]),
+    cells: data.methods.exercises.map(e => (e.name, raw(e.movement), if e.movement == "lateral_raise" [frontal, shoulder abd-add] else if e.movement == "front_raise" [sagittal, shoulder flx-ext] else if e.movement == "curl" [sagittal, elbow flx-ext] else [–], num(e.range_deg.at(0), digits: 0) + "–" + num(e.range_deg.at(1), digits: 0), num(e.lift_s, digits: 1) + " / " + num(e.lower_s, digits: 1))).flatten(),
   ),
   caption: [Exercises of the protocol.],
 )
@@ -121,11 +183,11 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 }
 
 #figure(
-  table(
-    columns: 11,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, left, right, right, right, right, right, right),
-    table.header[Subject][Exercise][Device][Load (kg)][Joint][$n$][Peak torque (N·m)][Mean torque (N·m)][Range (°)][Peak velocity (°/s)][Inertial share of peak],
-    ..data.summary.map(r => (if r.session == "" { r.subject } else [#r.subject, #r.session], r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), num(100 * r.inertial_share, digits: 1) + " %")).flatten(),
+    header: ([Subject], [Exercise], [Device], [Load (kg)], [Joint], [$n$], [Peak torque (N·m)], [Mean torque (N·m)], [Range (°)], [Peak velocity (°/s)], [Inertial share of peak]),
+    cells: data.summary.map(r => (if r.session == "" { r.subject } else [#r.subject, #r.session], r.exercise, r.device, num(r.load_kg, digits: 0), r.joint, str(r.n_used), msd(r.peak_torque), msd(r.mean_torque), msd(r.range_deg, digits: 1), msd(r.peak_velocity_deg_s, digits: 0), num(100 * r.inertial_share, digits: 1) + " %")).flatten(),
   ),
   caption: [Per-condition statistics over the used reps (mean ± SD). Torques are those of the driven joint. The inertial share is the peak inertial torque over the peak total torque.],
 )
@@ -137,11 +199,11 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 #if data.comparison.rows.len() > 0 [
 == #data.comparison.reference vs the other devices
 #figure(
-  table(
-    columns: 11,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, right, right, right, right, right, right, right),
-    table.header[Subject][Exercise][Device][Load (kg)][#data.comparison.reference peak (N·m)][Device peak (N·m)][Difference (N·m)][Difference][RMS of curve difference (N·m)][Pearson $r$][CMC],
-    ..data.comparison.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), num(r.reference_peak_nm), num(r.peak_nm), num(r.peak_difference_nm), num(r.peak_difference_pct, digits: 1) + " %", num(r.rms_difference_nm), num(r.pearson_r, digits: 3), if r.cmc == none [–] else { num(r.cmc, digits: 3) })).flatten(),
+    header: ([Subject], [Exercise], [Device], [Load (kg)], [#data.comparison.reference peak (N·m)], [Device peak (N·m)], [Difference (N·m)], [Difference], [RMS of curve difference (N·m)], [Pearson $r$], [CMC]),
+    cells: data.comparison.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), num(r.reference_peak_nm), num(r.peak_nm), num(r.peak_difference_nm), num(r.peak_difference_pct, digits: 1) + " %", num(r.rms_difference_nm), num(r.pearson_r, digits: 3), if r.cmc == none [–] else { num(r.cmc, digits: 3) })).flatten(),
   ),
   caption: [Each device against the #lower(data.comparison.reference) at the same nominal load. Peaks are the mean over the used reps of each rep's peak driven-joint torque; the RMS difference, Pearson's $r$ and the coefficient of multiple correlation (CMC, Kadaba et al. 1989) compare the mean curves over the normalised repetition. $r$ sees the shape only; the CMC also penalises offset and scale, and is undefined (–) when the curves differ more between them than they vary over the rep.],
 )
@@ -164,11 +226,11 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 #if data.spm.across.any(e => e.note == none) [
 #figure(
-  table(
-    columns: 8,
+  kind: table,
+  sized-table(
     align: (left, left, right, right, right, right, right, left),
-    table.header[Exercise][Device][Load (kg)][$n$][$nu$][FWHM (%)][$t^*$][Clusters],
-    ..data.spm.across.map(e => (e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
+    header: ([Exercise], [Device], [Load (kg)], [$n$], [$nu$], [FWHM (%)], [$t^*$], [Clusters]),
+    cells: data.spm.across.map(e => (e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
   ),
   caption: [Across subjects: paired SPM{t} on the subjects' mean curves, device − #lower(data.spm.reference).],
 )
@@ -176,11 +238,11 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 #if data.spm.within.len() > 0 and data.spm.within_listed [
 #figure(
-  table(
-    columns: 9,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, right, right, right, right, left),
-    table.header[Subject][Exercise][Device][Load (kg)][Reps][$nu$][FWHM (%)][$t^*$][Clusters],
-    ..data.spm.within.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device) + " / " + str(e.n_reference), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
+    header: ([Subject], [Exercise], [Device], [Load (kg)], [Reps], [$nu$], [FWHM (%)], [$t^*$], [Clusters]),
+    cells: data.spm.within.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), str(e.n_device) + " / " + str(e.n_reference), if e.df == none [–] else { num(e.df, digits: 0) }, if e.fwhm_pct == none [–] else { num(e.fwhm_pct, digits: 1) }, if e.t_critical == none [–] else { num(e.t_critical) }, clusters(e))).flatten(),
   ),
   caption: [Within each subject (single-subject analyses): two-sample SPM{t} of the used reps, device − #lower(data.spm.reference). Reps: with the device / with the #lower(data.spm.reference).],
 )
@@ -188,11 +250,11 @@ with $theta_e = theta_f - theta_u$ the elbow angle.
 
 #if data.spm.within.len() > 0 and not data.spm.within_listed [
 #figure(
-  table(
-    columns: 5,
+  kind: table,
+  sized-table(
     align: (left, left, right, right, right),
-    table.header[Exercise][Device][Load (kg)][Subjects tested][With a cluster],
-    ..data.spm.within_counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first))).flatten(),
+    header: ([Exercise], [Device], [Load (kg)], [Subjects tested], [With a cluster]),
+    cells: data.spm.within_counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first))).flatten(),
   ),
   caption: [Within each subject: how many of the single-subject two-sample tests find a part of the rep where the device's torque differs. Every test is in `tables/spm.csv`, its clusters in `tables/spm_clusters.csv`.],
 )
@@ -217,21 +279,21 @@ The segment masses, centre-of-mass ratios and radii of gyration are regression e
 #let iv(v) = num(v.at(0)) + " [" + num(v.at(1)) + ", " + num(v.at(2)) + "]"
 #if u.listed [
 #figure(
-  table(
-    columns: 9,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, right, center, right, center, right),
-    table.header[Subject][Exercise][Device][Load (kg)][Peak difference (N·m)][Survives][Peak inertial difference (N·m)][Survives][Curve beyond (%)],
-    ..u.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), iv(r.peak), if r.peak_survives [yes] else [*no*], iv(r.inertial), if r.inertial_survives [yes] else [*no*], num(r.curve_beyond_pct, digits: 0))).flatten(),
+    header: ([Subject], [Exercise], [Device], [Load (kg)], [Peak difference (N·m)], [Survives], [Peak inertial difference (N·m)], [Survives], [Curve beyond (%)]),
+    cells: u.rows.map(r => (r.subject, r.exercise, r.device, num(r.load_kg, digits: 0), iv(r.peak), if r.peak_survives [yes] else [*no*], iv(r.inertial), if r.inertial_survives [yes] else [*no*], num(r.curve_beyond_pct, digits: 0))).flatten(),
   ),
   caption: [Device − #lower(data.spm.reference) under the draws: median [#num(u.interval_pct, digits: 0) % interval]. Peaks are the mean over the used reps of each rep's peak. _Curve beyond_: the share of the rep where the interval of the curves' difference excludes zero.],
 )
 ] else [
 #figure(
-  table(
-    columns: 6,
+  kind: table,
+  sized-table(
     align: (left, left, right, right, right, right),
-    table.header[Exercise][Device][Load (kg)][Subjects][Peak difference survives][Inertial difference survives],
-    ..u.counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first), str(c.second))).flatten(),
+    header: ([Exercise], [Device], [Load (kg)], [Subjects], [Peak difference survives], [Inertial difference survives]),
+    cells: u.counts.map(c => (c.exercise, c.device, num(c.load_kg, digits: 0), str(c.of), str(c.first), str(c.second))).flatten(),
   ),
   caption: [How many subjects' differences from the #lower(data.spm.reference) survive the central #num(u.interval_pct, digits: 0) % of the draws. Every comparison is in `tables/uncertainty_comparison.csv`.],
 )
@@ -250,11 +312,11 @@ Every detected rep of a subject the limits cover, valid or not, is checked again
 
 #if o.flagged.len() > 0 [
 #figure(
-  table(
-    columns: 7,
+  kind: table,
+  sized-table(
     align: (left, right, left, left, right, right, left),
-    table.header[Trial][Rep][Status][Measure][Value][Limit][Basis],
-    ..o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, num(f.value, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, text(size: 7pt, f.basis))).flatten(),
+    header: ([Trial], [Rep], [Status], [Measure], [Value], [Limit], [Basis]),
+    cells: o.flagged.map(f => (text(size: 7pt, raw(f.trial)), str(f.rep), f.status, f.measure, num(f.value, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, num(f.limit, digits: if f.unit == "" { 3 } else { 1 }) + " " + f.unit, text(size: 7pt, f.basis))).flatten(),
   ),
   caption: [Reps that pass a limit, one line per limit passed#if o.flagged_total > o.flagged.len() [ (the first #o.flagged.len() of #o.flagged_total; all are in `tables/overload.csv`)]. Status: whether the rep was among those analysed.],
 )
@@ -274,11 +336,11 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 }
 
 #figure(
-  table(
-    columns: 3 + data.design.inertia.at(0, default: (devices: ())).devices.len() + data.design.inertia_loads_kg.len(),
+  kind: table,
+  sized-table(
     align: (left, left, left) + (right,) * (data.design.inertia.at(0, default: (devices: ())).devices.len() + data.design.inertia_loads_kg.len()),
-    table.header([Subject], [Exercise], [Joint], ..data.design.inertia.at(0, default: (devices: ())).devices.map(d => [#d.at(0)]), ..data.design.inertia_loads_kg.map(m => [#data.design.reference #num(m, digits: 0) kg])),
-    ..data.design.inertia.map(r => (r.subject, r.exercise, r.joint, ..r.devices.map(d => thousands(d.at(1))), ..r.reference_kg_mm2.map(v => thousands(v)))).flatten(),
+    header: ([Subject], [Exercise], [Joint], ..data.design.inertia.at(0, default: (devices: ())).devices.map(d => [#d.at(0)]), ..data.design.inertia_loads_kg.map(m => [#data.design.reference #num(m, digits: 0) kg])),
+    cells: data.design.inertia.map(r => (r.subject, r.exercise, r.joint, ..r.devices.map(d => thousands(d.at(1))), ..r.reference_kg_mm2.map(v => thousands(v)))).flatten(),
   ),
   caption: [Mass moment of inertia about the driven joint that each device adds to the bare arm, kg·mm² (the paper's Table 1 and Fig. 7). For the #lower(data.design.reference) it is $I_F + F_h d^2$, with $d = r_u + r_f$ about the shoulder and $d = r_f$ about the elbow.],
 )
@@ -288,11 +350,11 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 
 #if data.design.constraints.len() > 0 [
 #figure(
-  table(
-    columns: 8,
+  kind: table,
+  sized-table(
     align: (left, left, left, left, right, right, right, left),
-    table.header[Subject][Exercise][Joint][Device][Load (kg)][Device (kg·mm²)][#data.design.reference (kg·mm²)][Constraint],
-    ..data.design.constraints.map(c => (c.subject, c.exercise, c.joint, c.device, num(c.load_kg, digits: 0), thousands(c.device_kg_mm2), thousands(c.reference_kg_mm2), if c.passes [met] else [*not met*: break-even at #num(c.break_even_kg) kg])).flatten(),
+    header: ([Subject], [Exercise], [Joint], [Device], [Load (kg)], [Device (kg·mm²)], [#data.design.reference (kg·mm²)], [Constraint]),
+    cells: data.design.constraints.map(c => (c.subject, c.exercise, c.joint, c.device, num(c.load_kg, digits: 0), thousands(c.device_kg_mm2), thousands(c.reference_kg_mm2), if c.passes [met] else [*not met*: break-even at #num(c.break_even_kg) kg])).flatten(),
   ),
   caption: [The inertia constraint of the paper's Sec. 3, corrected to centroidal inertias plus their parallel-axis terms (the printed form counts the parallel-axis part twice): a device set to a load should add less inertia than a #lower(data.design.reference) of that mass.],
 )
@@ -300,11 +362,11 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 
 #if data.design.settings.len() > 0 [
 #figure(
-  table(
-    columns: 10,
+  kind: table,
+  sized-table(
     align: (left, left, right, left, right, right, right, right, right, left),
-    table.header[Subject][Exercise][Load (kg)][Setting][Protocol (mm)][Model fit (mm)][Fit − protocol (mm)][Static RMS at protocol (N·m)][Static RMS at fit (N·m)][Feasible],
-    ..data.design.settings.map(s => (s.subject, s.exercise, num(s.load_kg, digits: 0), raw(s.setting), if s.source == "protocol" { num(s.used, digits: 1) } else [#num(s.used, digits: 1) (fit)], if s.fitted == none [–] else { num(s.fitted, digits: 1) }, if s.difference == none [–] else { num(s.difference, digits: 1) }, num(s.used_rms_nm), if s.fitted_rms_nm == none [–] else { num(s.fitted_rms_nm) }, if s.feasible [yes] else [*no*: outside #num(s.limits.at(0), digits: 0)–#num(s.limits.at(1), digits: 0) #s.unit])).flatten(),
+    header: ([Subject], [Exercise], [Load (kg)], [Setting], [Protocol (mm)], [Model fit (mm)], [Fit − protocol (mm)], [Static RMS at protocol (N·m)], [Static RMS at fit (N·m)], [Feasible]),
+    cells: data.design.settings.map(s => (s.subject, s.exercise, num(s.load_kg, digits: 0), raw(s.setting), if s.source == "protocol" { num(s.used, digits: 1) } else [#num(s.used, digits: 1) (fit)], if s.fitted == none [–] else { num(s.fitted, digits: 1) }, if s.difference == none [–] else { num(s.difference, digits: 1) }, num(s.used_rms_nm), if s.fitted_rms_nm == none [–] else { num(s.fitted_rms_nm) }, if s.feasible [yes] else [*no*: outside #num(s.limits.at(0), digits: 0)–#num(s.limits.at(1), digits: 0) #s.unit])).flatten(),
   ),
   caption: [Device settings. _Protocol_: the settings the study used (for the bundled study, the paper's Table 3). _Model fit_: the setting whose static driven-joint torque best matches, in least squares over the exercise's range, that of a #lower(data.design.reference) of the load at the hand, with the device's own weight counted. The RMS columns give the static torque error over the range at each. A fit outside the hardware's range is reported, never clamped.],
 )
@@ -315,11 +377,11 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 
 #if data.design.errata.len() > 0 [
 #figure(
-  table(
-    columns: 8,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, right, right, right, right),
-    table.header[Subject][Exercise][Device][Load (kg)][Top torque, corrected (N·m)][As printed (N·m)][Inertia, corrected (kg·mm²)][As printed (kg·mm²)],
-    ..data.design.errata.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), num(e.corrected_top_nm), num(e.printed_top_nm), thousands(e.corrected_kg_mm2), thousands(e.printed_kg_mm2))).flatten(),
+    header: ([Subject], [Exercise], [Device], [Load (kg)], [Top torque, corrected (N·m)], [As printed (N·m)], [Inertia, corrected (kg·mm²)], [As printed (kg·mm²)]),
+    cells: data.design.errata.map(e => (e.subject, e.exercise, e.device, num(e.load_kg, digits: 0), num(e.corrected_top_nm), num(e.printed_top_nm), thousands(e.corrected_kg_mm2), thousands(e.printed_kg_mm2))).flatten(),
   ),
   caption: [What the errata change: the static driven-joint torque at the top of each exercise's range and the inertia each device adds, from the corrected model and from the paper's Eqs 7-12 evaluated exactly as printed (wrong gravity signs in Eqs 7 and 9, parallel-axis terms counted twice, the K1 potential in place of its torque, K3 placed above the shoulder).],
 )
@@ -331,11 +393,11 @@ The paper's aim is a device that replaces free weights with less inertial load. 
 = Failed trials
 These trials could not be computed; every number above comes from the others.
 #figure(
-  table(
-    columns: 2,
+  kind: table,
+  sized-table(
     align: (left, left),
-    table.header[Trial or step][Error],
-    ..data.failures.map(f => (raw(f.what), text(size: 8pt, f.error))).flatten(),
+    header: ([Trial or step], [Error]),
+    cells: data.failures.map(f => (raw(f.what), text(size: 8pt, f.error))).flatten(),
   ),
   caption: [Failures, as the run reported them.],
 )
@@ -350,11 +412,11 @@ These trials could not be computed; every number above comes from the others.
 #if listed.len() < data.selection.len() [#(data.selection.len() - listed.len()) of the #data.selection.len() trials found all #data.methods.performed reps valid and used the first #data.methods.analysed. The table lists the other #listed.len(), and `tables/reps.csv` has every rep of every trial.]
 #if listed.len() > 0 [
 #figure(
-  table(
-    columns: 4,
+  kind: table,
+  sized-table(
     align: (left, right, left, left),
-    table.header[Trial][Reps found][Used][Rejected, with the rule broken],
-    ..listed.map(s => (raw(s.trial), str(s.found), s.used.map(str).join(", "), if s.rejected.len() == 0 [–] else [#s.rejected.join("; ")])).flatten(),
+    header: ([Trial], [Reps found], [Used], [Rejected, with the rule broken]),
+    cells: listed.map(s => (raw(s.trial), str(s.found), s.used.map(str).join(", "), if s.rejected.len() == 0 [–] else [#s.rejected.join("; ")])).flatten(),
   ),
   caption: [Which repetitions each trial contributes.],
 )
@@ -377,11 +439,11 @@ These trials could not be computed; every number above comes from the others.
 }
 
 #figure(
-  table(
-    columns: 6,
+  kind: table,
+  sized-table(
     align: (left, left, left, right, left, left),
-    table.header[Kind][Plugin][Version][ABI][Library][SHA-256],
-    ..data.provenance.plugins.map(p => (p.kind, p.name, p.version, str(p.abi), text(size: 7pt, raw(p.file)), text(size: 7pt, raw(if p.sha256 == "" { "–" } else { p.sha256.slice(0, 16) + "…" })))).flatten(),
+    header: ([Kind], [Plugin], [Version], [ABI], [Library], [SHA-256]),
+    cells: data.provenance.plugins.map(p => (p.kind, p.name, p.version, str(p.abi), text(size: 7pt, raw(p.file)), text(size: 7pt, raw(if p.sha256 == "" { "–" } else { p.sha256.slice(0, 16) + "…" })))).flatten(),
   ),
   caption: [Plugins used.],
 )

@@ -7,6 +7,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::dashes::Dashes;
+use crate::paint_opacity::paint_opacity;
 
 /// The font family named in the SVG; Typst resolves it from its embedded fonts.
 pub(crate) const FONT: &str = "Libertinus Serif";
@@ -267,7 +268,7 @@ pub fn torque_figure(panels: &[TorquePanel], columns: usize) -> Result<String, S
         }
         root.present().map_err(err)?;
     }
-    Ok(dashes.apply(svg))
+    Ok(paint_opacity(&dashes.apply(svg)))
 }
 
 /// An integer with thousands separators, as the paper prints kg·mm².
@@ -370,7 +371,7 @@ pub fn inertia_figure(groups: &[InertiaGroup]) -> Result<String, String> {
             .map_err(err)?;
         root.present().map_err(err)?;
     }
-    Ok(svg)
+    Ok(paint_opacity(&svg))
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ mod analysis_data;
 mod dashes;
 mod data;
 mod figures;
+mod paint_opacity;
 mod spm_figure;
 mod world;
 

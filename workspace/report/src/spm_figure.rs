@@ -5,6 +5,7 @@ use plotters::prelude::*;
 
 use crate::dashes::Dashes;
 use crate::figures::{FONT, Labels, colour, err, percent_mesh};
+use crate::paint_opacity::paint_opacity;
 
 /// One test's t field.
 #[derive(Clone, Debug)]
@@ -141,7 +142,7 @@ pub fn spm_figure(panels: &[SpmPanel], columns: usize) -> Result<String, String>
         }
         root.present().map_err(err)?;
     }
-    Ok(dashes.apply(svg))
+    Ok(paint_opacity(&dashes.apply(svg)))
 }
 
 #[cfg(test)]
@@ -168,9 +169,10 @@ mod tests {
             .collect();
         let svg = spm_figure(&[panel(t, vec![(10.0, 90.0, 0.01)])], 1).expect("svg");
         assert!(svg.contains("t* = 3.00"));
-        // One shaded cluster in the palette's second colour, at 45 % opacity.
+        // One shaded cluster in the palette's second colour, its fill at 45 % opacity.
         assert_eq!(
-            svg.matches("opacity=\"0.45\" fill=\"#D66027\"").count(),
+            svg.matches(" fill-opacity=\"0.45\" fill=\"#D66027\"")
+                .count(),
             1,
             "{svg}"
         );
