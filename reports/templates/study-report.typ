@@ -56,13 +56,13 @@
 #let cell-inset = (x: 4pt, y: 3pt)
 #set table(stroke: (x, y) => if y == 0 { (bottom: 0.6pt) } else { none }, inset: cell-inset)
 // A table whose tracks are sized here rather than by Typst's `auto`, which lays every cell out three times: once to
-// size its column, once to size its row, once to place it. The tables are most of the report's layout. The sizes
+// size its column, once to size its row, once to place it. The tables are most of the report's layout. The widths
 // are those `auto` would give: a column as wide as its widest cell, and when the table is wider than the space, the
-// columns wider than a fair share shrunk to it (Typst's rule); every body row one line high. A table where a body
-// cell would wrap, or is not one line high, is left to `auto`. Measuring is a layout too, so each column is measured
-// once, as one paragraph of its cells' lines; in a column of plain strings, each distinct line once after every
-// digit is made a 0 (Libertinus Serif's digits share one width), so that a column of numbers is a few lines. Typst's
-// script costs thousands of instructions an operation, so nothing here loops over the cells.
+// columns wider than a fair share shrunk to it (Typst's rule). When no body cell wraps and each is one line high,
+// so is every body row; otherwise the rows stay `auto`. Measuring is a layout too, so each column is measured once,
+// as one paragraph of its cells' lines; in a column of plain strings, each distinct line once after every digit is
+// made a 0 (Libertinus Serif's digits share one width), so that a column of numbers is a few lines. Typst's script
+// costs thousands of instructions an operation, so nothing here loops over the cells.
 #let digit = regex("[0-9]")
 #let sized-table(align: auto, header: (), cells: ()) = layout(space => {
   let n = header.len()
@@ -70,28 +70,30 @@
     set par(justify: false)
     text(size: 8.5pt, hyphenate: false, c)
   }
-  let plain = table(columns: n, align: align, table.header(..header), ..cells)
-  if n == 0 or cells.len() == 0 or calc.rem(cells.len(), n) != 0 { return plain }
+  if n == 0 or cells.len() == 0 or calc.rem(cells.len(), n) != 0 {
+    return table(columns: n, align: align, table.header(..header), ..cells)
+  }
   let k = calc.quo(cells.len(), n)
   // A line of text is as high as its font's cap height over the baseline, whatever its characters.
   let line = measure(in-cell("0")).height
-  let leading = measure(in-cell("0\n0")).height - 2 * line
-  let columns = array.zip(..cells.chunks(n))
-  // Libertinus Serif's digits share one width, so a column of plain strings is measured with every digit made a
-  // 0 and each resulting line once: a column of numbers becomes a few lines.
-  let body = columns.map(c => {
+  let lines-high = k * line + (k - 1) * (measure(in-cell("0\n0")).height - 2 * line)
+  let body = array.zip(..cells.chunks(n)).map(c => {
     let j = c.join("\n")
-    if type(j) != str { return measure(in-cell(c.join(linebreak()))) }
+    if type(j) != str {
+      // Every line holds a strut a line high, so that an empty cell cannot make room for a taller one.
+      let strut = box(height: line)
+      let m = measure(in-cell(strut + c.join(linebreak() + strut)))
+      return (width: m.width, one-line: m.height <= lines-high + 0.01pt)
+    }
+    // A string with a line break of its own adds a line.
     let lines = j.replace(digit, "0").split("\n")
-    // A string with a line break of its own is more than a line high.
-    if lines.len() != k { return none }
-    let m = measure(in-cell(lines.dedup().join("\n")))
-    (width: m.width, height: k * line + (k - 1) * leading)
+    (width: measure(in-cell(lines.dedup().join("\n"))).width, one-line: lines.len() == k)
   })
-  if body.any(b => b == none or b.height > k * line + (k - 1) * leading + 0.01pt) { return plain }
   let natural = range(n).map(x => calc.max(measure(in-cell(header.at(x))).width, body.at(x).width) + 2 * cell-inset.x)
-  // A cell wider than the whole space wraps even while Typst measures its column.
-  if natural.any(w => w > space.width) { return plain }
+  // A cell wider than the whole space wraps even while Typst measures its column: that is Typst's to size.
+  if natural.any(w => w > space.width) {
+    return table(columns: n, align: align, table.header(..header), ..cells)
+  }
   let widths = natural
   if natural.sum() > space.width {
     let (fair, last, left, overlarge, changed) = (0pt, -1pt, space.width, n, true)
@@ -108,9 +110,10 @@
       }
     }
     widths = natural.map(w => calc.min(w, fair))
-    if range(n).any(x => body.at(x).width + 2 * cell-inset.x > widths.at(x)) { return plain }
   }
-  table(columns: widths, rows: (auto, line + 2 * cell-inset.y), align: align, table.header(..header), ..cells)
+  let single = range(n).all(x => body.at(x).one-line and body.at(x).width + 2 * cell-inset.x <= widths.at(x))
+  let rows = if single { (auto, line + 2 * cell-inset.y) } else { auto }
+  table(columns: widths, rows: rows, align: align, table.header(..header), ..cells)
 })
 #show figure.caption: set text(size: 9pt)
 

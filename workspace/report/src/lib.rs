@@ -115,6 +115,48 @@ pub fn render_json(
 mod tests {
     use super::*;
 
+    /// The template's table rules and `sized-table`, as a document of their own with `cases` after them.
+    fn sized_table_document(cases: &str) -> String {
+        let start = TEMPLATE.find("// Cells are short").expect("table rules");
+        let end = TEMPLATE
+            .find("#show figure.caption: set text(size: 9pt)")
+            .expect("end of sized-table");
+        format!(
+            "#set page(paper: \"a4\", margin: (x: 2cm, top: 2.2cm, bottom: 2cm))\n\
+             #set text(font: \"Libertinus Serif\", size: 10.5pt, lang: \"en\")\n\
+             #set par(justify: true)\n{}\n\
+             #let same(header, cells, other: none, case: 0) = context {{\n\
+               let plain = measure(width: 17cm, table(columns: header.len(), table.header(..header), ..cells))\n\
+               let sized = measure(width: 17cm, sized-table(header: header, cells: if other == none {{ cells }} else {{ other }}))\n\
+               assert(plain == sized, message: repr((case, plain, sized)))\n\
+             }}\n{cases}",
+            &TEMPLATE[start..end]
+        )
+    }
+
+    /// `sized-table` gives each table the size Typst's `auto` tracks give it: every column as wide and every row
+    /// as high, in the cases it sizes itself and in those it leaves to `auto`.
+    #[test]
+    fn a_sized_table_is_the_size_of_the_auto_one() {
+        let cases = r#"
+#same(case: 1, ([Subject], [Peak torque (N·m)], [$n$]), ("male", "12.34 ± 0.56", "3", "female", "−3.10 ± 10.00", "11"))
+#same(case: 2, range(11).map(i => [Mean torque over the rep (N·m) #i]), range(33).map(i => str(i * 1.7) + " ± 0.2"))
+#same(case: 3, range(8).map(i => [Column #i]), range(24).map(i => if calc.rem(i, 8) == 1 { "a subject name long enough to wrap in its column" } else { str(i) }))
+#same(case: 4, ([Trial], [Note]), ("t1", "two
+lines", "t2", "one"))
+#same(case: 5, ([Clusters], [Trial], [Flag]), ([higher 13–85 % ($p$ < 0.001)], raw("male/curl/1kg"), [*no*], [], text(size: 7pt, raw("x")), [yes]))
+#same(case: 6, ([Error],), ("a sentence long enough to be wider than the whole page on its own, which Typst must wrap even while it measures the column of the table, and then some more words to be sure of it",))
+"#;
+        let doc = sized_table_document(cases);
+        if let Err(e) = world::compile(&doc, None, &[], &[], (2026, 12, 17)) {
+            panic!("{e}");
+        }
+        // The comparison can fail: a table with a wider cell is not the size of the auto one.
+        let wider = sized_table_document(r#"#same(([A], [B]), ("1", "2"), other: ("1", "22"))"#);
+        let err = world::compile(&wider, None, &[], &[], (2026, 12, 17)).expect_err("differ");
+        assert!(err.to_string().contains("assertion failed"), "{err}");
+    }
+
     /// A figure Typst cannot read fails as that figure, before any report is written.
     #[test]
     fn a_broken_figure_is_named_and_no_report_is_written() {
