@@ -70,9 +70,8 @@
     set par(justify: false)
     text(size: 8.5pt, hyphenate: false, c)
   }
-  if n == 0 or cells.len() == 0 or calc.rem(cells.len(), n) != 0 {
-    return table(columns: n, align: align, table.header(..header), ..cells)
-  }
+  let auto-table() = table(columns: n, align: align, table.header(..header), ..cells)
+  if n == 0 or cells.len() == 0 or calc.rem(cells.len(), n) != 0 { return auto-table() }
   let k = calc.quo(cells.len(), n)
   // A line of text is as high as its font's cap height over the baseline, whatever its characters.
   let line = measure(in-cell("0")).height
@@ -91,9 +90,7 @@
   })
   let natural = range(n).map(x => calc.max(measure(in-cell(header.at(x))).width, body.at(x).width) + 2 * cell-inset.x)
   // A cell wider than the whole space wraps even while Typst measures its column: that is Typst's to size.
-  if natural.any(w => w > space.width) {
-    return table(columns: n, align: align, table.header(..header), ..cells)
-  }
+  if natural.any(w => w > space.width) { return auto-table() }
   let widths = natural
   if natural.sum() > space.width {
     let (fair, last, left, overlarge, changed) = (0pt, -1pt, space.width, n, true)
