@@ -68,13 +68,24 @@ impl Label {
     /// Rows where at least one component is missing.
     pub fn gaps(&self) -> usize {
         let rows = self.components.first().map_or(0, |c| c.values.len());
-        (0..rows)
-            .filter(|&i| {
-                self.components
-                    .iter()
-                    .any(|c| c.values.get(i).is_some_and(|v| v.is_nan()))
-            })
-            .count()
+        let missing = |c: &Component| {
+            // Summed without an early exit, so that the compiler vectorises it: a label without gaps, the usual
+            // case, costs one pass per component instead of a test per value and component.
+            let values = &c.values[..rows.min(c.values.len())];
+            values.iter().filter(|v| v.is_nan()).count()
+        };
+        let counts: Vec<usize> = self.components.iter().map(missing).collect();
+        match counts.iter().filter(|&&n| n > 0).count() {
+            0 => 0,
+            1 => counts.iter().sum(),
+            _ => (0..rows)
+                .filter(|&i| {
+                    self.components
+                        .iter()
+                        .any(|c| c.values.get(i).is_some_and(|v| v.is_nan()))
+                })
+                .count(),
+        }
     }
 
     /// The file's unit when all components share one, else each component's joined by `,`.

@@ -250,8 +250,9 @@ impl Context<'_> {
                 &on_done,
             )
         };
-        // Each batch's rows are written while the next batch computes; a batch is a few hundred trials, so
-        // memory holds two batches of full results and, beyond them, only what the summary and report need.
+        // Each batch's rows are written while the next batch computes, and the last batch's beside the report; a
+        // batch is a few hundred trials, so memory holds two batches of full results and, beyond them, only what
+        // the summary and report need.
         let mut batches = indices.chunks(BATCH);
         let mut pending = batches.next().map(compute);
         while let Some(done) = pending.take() {
@@ -261,6 +262,7 @@ impl Context<'_> {
                     gathered.absorb(
                         study,
                         done,
+                        next.is_none(),
                         sink.as_mut(),
                         staged.as_ref(),
                         args.export.contains(&Export::Opensim),
@@ -422,11 +424,22 @@ impl Context<'_> {
         self.timings.mark("reps, summary and comparison tables");
         let mut manifest = self.manifest(prints, keys, &tally, outputs_key)?;
         let failed_count = failures.len();
-        // The whole-study tables are encoded to files while the report is made from them in memory.
-        let (written, reported) = rayon::join(
-            || pending.write(),
-            || self.report(&outcomes, &tables, &manifest, failures, staged.dir()),
-        );
+        // The whole-study tables, and the last batch's rows, are encoded to files while the report is made from
+        // them in memory. Beside a report they get a thread of their own rather than the workers: a worker that
+        // waits inside Typst takes up whatever work is queued, and a table's encoding taken up there holds the
+        // report back until it is done.
+        let (written, reported) = if study.report_pdf {
+            std::thread::scope(|scope| {
+                let writer = scope.spawn(|| pending.write_serially());
+                let reported = self.report(&outcomes, &tables, &manifest, failures, staged.dir());
+                let written = writer
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+                (written, reported)
+            })
+        } else {
+            (pending.write(), Ok(()))
+        };
         // Mapped first, so that its error is said even when the report's is the one returned.
         let written = written.map_err(|e| failed("writing the tables", &e));
         reported?;
@@ -591,6 +604,7 @@ impl Gathered {
         &mut self,
         study: &Study,
         done: Vec<Done>,
+        last: bool,
         sink: Option<&mut Sink>,
         staged: Option<&Staged>,
         export: bool,
@@ -624,8 +638,12 @@ impl Gathered {
             crate::export::opensim(study, &batch, staged.dir())
                 .map_err(|e| failed("exporting for OpenSim", &e))?;
         }
-        sink.add(&batch)
-            .map_err(|e| failed("writing the tables", &e))?;
+        let added = if last {
+            sink.add_last(&batch)
+        } else {
+            sink.add(&batch)
+        };
+        added.map_err(|e| failed("writing the tables", &e))?;
         self.succeeded += batch.len();
         if study.report_pdf {
             self.outcomes

@@ -1,6 +1,7 @@
 //! Small files in every form the grammar allows: each must read as the plain LF, comma form does.
 
 use super::{close, parse};
+use crate::capture::{Component, Label};
 use crate::{Capture, Delimiter, ReadOptions, SectionKind};
 
 const PLAIN: [&str; 8] = [
@@ -36,6 +37,44 @@ fn shape(c: &Capture) -> String {
 
 fn plain() -> Capture {
     parse(&join(&PLAIN, "\n")).expect("the plain file reads")
+}
+
+/// Gaps are rows with any component missing, counted once however many are; a component shorter than the first
+/// counts only where it has values.
+#[test]
+fn a_gap_is_a_row_with_any_component_missing() {
+    let component = |values: &[f64]| Component {
+        name: "X".into(),
+        units: "m".into(),
+        file_units: "mm".into(),
+        values: values.to_vec(),
+    };
+    let label = |components: Vec<Component>| Label {
+        name: "Sub:A".into(),
+        components,
+    };
+    let n = f64::NAN;
+    let full = component(&[1.0; 6]);
+    assert_eq!(label(vec![full.clone(); 3]).gaps(), 0);
+    let one = component(&[1.0, n, n, 1.0, 1.0, n]);
+    assert_eq!(
+        label(vec![full.clone(), one.clone(), full.clone()]).gaps(),
+        3
+    );
+    // Rows 1, 2 and 5 from `one`, row 2 again and row 4 from `other`: four rows.
+    let other = component(&[1.0, 1.0, n, 1.0, n, 1.0]);
+    assert_eq!(
+        label(vec![one.clone(), other.clone(), full.clone()]).gaps(),
+        4
+    );
+    assert_eq!(label(vec![one.clone(), one.clone(), one.clone()]).gaps(), 3);
+    // Beyond the first component's rows nothing counts.
+    let longer = component(&[1.0, 1.0, 1.0, 1.0, 1.0, 1.0, n, n]);
+    assert_eq!(label(vec![full.clone(), longer.clone()]).gaps(), 0);
+    assert_eq!(label(vec![one.clone(), longer]).gaps(), 3);
+    let shorter = component(&[n, 1.0]);
+    assert_eq!(label(vec![other, shorter]).gaps(), 3);
+    assert_eq!(label(Vec::new()).gaps(), 0);
 }
 
 #[test]

@@ -280,12 +280,12 @@ fn mean_sd(values: &[f64]) -> (f64, Option<f64>) {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::signal::gaps::GapReport;
     use crate::trial::RepCurve;
 
-    fn study() -> Study {
+    pub(in crate::tables) fn study() -> Study {
         let file = concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../protocols/wu-chen-2014.yaml"
@@ -293,7 +293,8 @@ mod tests {
         crate::plan::load_study(std::path::Path::new(file)).expect("the bundled protocol")
     }
 
-    fn outcome(trial: usize, torques: &[&[f64]]) -> TrialOutcome {
+    /// Trial `trial` with one used rep per entry of `torques`, each rep's torque those values.
+    pub(in crate::tables) fn outcome(trial: usize, torques: &[&[f64]]) -> TrialOutcome {
         TrialOutcome {
             trial,
             frames: 1000,

@@ -62,6 +62,10 @@ impl Writers {
         };
         // The two encodings are independent, and encoding is most of a batch's cost in the tables.
         let Writers { parquet, csv } = writers;
+        // Outside the workers (`PendingTables::write_serially`), one after the other.
+        if rayon::current_thread_index().is_none() {
+            return parquet.write_batch(df).and_then(|()| csv.write_batch(df));
+        }
         let (parquet, csv) = rayon::join(|| parquet.write_batch(df), || csv.write_batch(df));
         parquet.and(csv)
     }
@@ -91,6 +95,8 @@ pub struct Sink<'a> {
     options: TableOptions,
     samples: Option<Writers>,
     curves_out: Option<Writers>,
+    /// The last batch's rows, written by the [`PendingTables`].
+    last: Option<Rows>,
     reps: Reps,
     trials: Trials,
     curves: Curves,
@@ -109,6 +115,7 @@ impl<'a> Sink<'a> {
             options,
             samples: None,
             curves_out: None,
+            last: None,
             reps: Reps::default(),
             trials: Trials::default(),
             curves: Curves::new(study),
@@ -124,7 +131,26 @@ impl<'a> Sink<'a> {
     }
 
     /// Adds a batch of trials, in plan order; the rows of each table follow the order they were added in.
+    /// The batch's rows are written now.
     pub fn add(&mut self, batch: &[TrialOutcome]) -> PolarsResult<()> {
+        let rows = self.rows(batch)?;
+        self.write(rows)
+    }
+
+    /// Adds the last batch of trials. Its rows are left to the [`PendingTables`] that [`Sink::finish`] returns,
+    /// so that they are written beside the report instead of before it: the last batch is the whole of a small
+    /// study, and its `samples` take longer to encode than its trials took to compute.
+    pub fn add_last(&mut self, batch: &[TrialOutcome]) -> PolarsResult<()> {
+        let rows = self.rows(batch)?;
+        if let Some(earlier) = self.last.take() {
+            self.write(earlier)?;
+        }
+        self.last = Some(rows);
+        Ok(())
+    }
+
+    /// A batch's rows of the batched tables, its reps, trials and curves kept for the whole-study tables.
+    fn rows(&mut self, batch: &[TrialOutcome]) -> PolarsResult<Rows> {
         let study = self.study;
         for o in batch {
             self.reps.add(o);
@@ -138,20 +164,27 @@ impl<'a> Sink<'a> {
                 self.draws[o.trial] = Some(d.clone());
             }
         }
-        if self.options.samples {
-            let df = frames::samples(study, batch)?;
-            Writers::write(&mut self.samples, &self.dir, "samples", &df, &self.digests)?;
-        }
+        let samples = if self.options.samples {
+            Some(frames::samples(study, batch)?)
+        } else {
+            None
+        };
         let mut curves = frames::curves(study, batch)?;
         self.remember(&curves)?;
-        let curves = curves.drop_in_place("trial").map(|_| curves)?;
-        Writers::write(
-            &mut self.curves_out,
-            &self.dir,
-            "curves",
-            &curves,
-            &self.digests,
-        )
+        curves.drop_in_place("trial")?;
+        Ok(Rows { samples, curves })
+    }
+
+    /// Writes rows kept back by [`Sink::add_last`] first, so that the files keep the order of the batches.
+    fn write(&mut self, rows: Rows) -> PolarsResult<()> {
+        if let Some(earlier) = self.last.take() {
+            self.write(earlier)?;
+        }
+        let (dir, digests) = (&self.dir, &self.digests);
+        if let Some(df) = &rows.samples {
+            Writers::write(&mut self.samples, dir, "samples", df, digests)?;
+        }
+        Writers::write(&mut self.curves_out, dir, "curves", &rows.curves, digests)
     }
 
     /// Keeps each trial's mean curve (rows arrive sorted by trial, then percent).
@@ -195,27 +228,33 @@ impl<'a> Sink<'a> {
     /// analyses), which the returned [`PendingTables`] writes.
     pub fn finish(mut self) -> PolarsResult<(StudyTables, PendingTables)> {
         let study = self.study;
-        if self.options.samples && self.samples.is_none() {
-            let df = frames::samples(study, &[])?;
-            Writers::write(&mut self.samples, &self.dir, "samples", &df, &self.digests)?;
+        let Rows { samples, curves } = match self.last.take() {
+            Some(rows) => rows,
+            None => Rows {
+                samples: None,
+                curves: frames::curves(study, &[])?.drop(&PlSmallStr::from("trial"))?,
+            },
+        };
+        // A table no trial reached still gets its header, from an empty frame.
+        let samples = match samples {
+            None if self.options.samples && self.samples.is_none() => {
+                Some(frames::samples(study, &[])?)
+            }
+            rows => rows,
+        };
+        let mut batched = Vec::new();
+        if self.options.samples {
+            batched.push(Batched {
+                name: "samples",
+                writers: self.samples.take(),
+                rows: samples,
+            });
         }
-        if self.curves_out.is_none() {
-            let mut df = frames::curves(study, &[])?;
-            df.drop_in_place("trial")?;
-            Writers::write(
-                &mut self.curves_out,
-                &self.dir,
-                "curves",
-                &df,
-                &self.digests,
-            )?;
-        }
-        for w in [self.samples.take(), self.curves_out.take()]
-            .into_iter()
-            .flatten()
-        {
-            w.finish()?;
-        }
+        batched.push(Batched {
+            name: "curves",
+            writers: self.curves_out.take(),
+            rows: Some(curves),
+        });
         let reps = std::mem::take(&mut self.reps).frame(study)?;
         let trials = std::mem::take(&mut self.trials).frame(study)?;
         let summary = summary_table(&reps, &trials)?;
@@ -264,6 +303,7 @@ impl<'a> Sink<'a> {
             tables,
             PendingTables {
                 dir: self.dir.clone(),
+                batched,
                 tables: kept,
                 digests: Arc::clone(&self.digests),
             },
@@ -275,6 +315,8 @@ impl<'a> Sink<'a> {
 #[must_use = "the tables are only written by `write`"]
 pub struct PendingTables {
     dir: PathBuf,
+    /// The batched tables, with the last batch's rows still to write.
+    batched: Vec<Batched>,
     tables: Vec<(&'static str, DataFrame)>,
     digests: Arc<Digests>,
 }
@@ -284,8 +326,167 @@ impl PendingTables {
     pub fn write(mut self) -> PolarsResult<()> {
         use rayon::prelude::*;
         let (dir, digests) = (&self.dir, &self.digests);
-        self.tables
-            .par_iter_mut()
-            .try_for_each(|(name, df)| write_whole(dir, name, df, digests))
+        let (batched, whole) = rayon::join(
+            || {
+                self.batched
+                    .into_par_iter()
+                    .try_for_each(|b| b.finish(dir, digests))
+            },
+            || {
+                self.tables
+                    .par_iter_mut()
+                    .try_for_each(|(name, df)| write_whole(dir, name, df, digests))
+            },
+        );
+        batched.and(whole)
+    }
+
+    /// [`PendingTables::write`] one table after another, for a thread outside the workers.
+    pub fn write_serially(mut self) -> PolarsResult<()> {
+        let (dir, digests) = (&self.dir, &self.digests);
+        for b in self.batched {
+            b.finish(dir, digests)?;
+        }
+        for (name, df) in &mut self.tables {
+            write_whole(dir, name, df, digests)?;
+        }
+        Ok(())
+    }
+}
+
+/// One batch's rows of the tables written a batch at a time.
+struct Rows {
+    samples: Option<DataFrame>,
+    curves: DataFrame,
+}
+
+/// A table written a batch at a time, its last rows still to write.
+struct Batched {
+    name: &'static str,
+    writers: Option<Writers>,
+    rows: Option<DataFrame>,
+}
+
+impl Batched {
+    fn finish(mut self, dir: &Path, digests: &Arc<Digests>) -> PolarsResult<()> {
+        if let Some(df) = &self.rows {
+            Writers::write(&mut self.writers, dir, self.name, df, digests)?;
+        }
+        match self.writers {
+            Some(w) => w.finish(),
+            None => Ok(()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::frames::tests::{outcome, study};
+    use super::*;
+
+    /// The `curves` table's mean torques in `dir`, in file order, once its CSV is seen to have as many rows.
+    fn curve_means(dir: &Path) -> Vec<f64> {
+        let file = std::fs::File::open(dir.join("curves.parquet")).expect("curves.parquet");
+        let df = ParquetReader::new(file).finish().expect("parquet");
+        let csv = std::fs::read_to_string(dir.join("curves.csv")).expect("curves.csv");
+        assert_eq!(csv.lines().count(), df.height() + 1, "CSV rows and header");
+        df.column("torque_mean_nm")
+            .expect("torque_mean_nm")
+            .f64()
+            .expect("f64")
+            .into_no_null_iter()
+            .collect()
+    }
+
+    /// Rows kept back by `add_last` are written by the pending tables, after every batch added before them, and
+    /// a second `add_last` writes the first one's rows before keeping its own.
+    #[test]
+    fn the_last_batch_is_written_by_the_pending_tables_in_batch_order() {
+        let study = study();
+        let points = study.processing.normalise_points;
+        let rep = |v: f64| vec![v; points];
+        let (one, two, three) = (rep(1.0), rep(2.0), rep(3.0));
+        let dir = tempfile::tempdir().expect("tempdir");
+        let options = TableOptions {
+            samples: false,
+            curve_sds: false,
+        };
+        let mut sink = Sink::new(&study, dir.path(), options);
+        sink.add(&[outcome(0, &[&one])]).expect("add");
+        sink.add_last(&[outcome(1, &[&two])]).expect("add_last");
+        sink.add_last(&[outcome(2, &[&three])]).expect("add_last");
+        let (_, pending) = sink.finish().expect("finish");
+        pending.write().expect("write");
+        let mut expected = rep(1.0);
+        expected.extend(rep(2.0));
+        expected.extend(rep(3.0));
+        assert_eq!(curve_means(dir.path()), expected);
+    }
+
+    /// A study whose only batch is the last still writes every table, and one with no trials writes headers.
+    #[test]
+    fn a_single_last_batch_or_none_writes_whole_tables() {
+        let study = study();
+        let points = study.processing.normalise_points;
+        let rep = vec![4.0; points];
+        let options = TableOptions {
+            samples: false,
+            curve_sds: false,
+        };
+        let only = tempfile::tempdir().expect("tempdir");
+        let mut sink = Sink::new(&study, only.path(), options);
+        sink.add_last(&[outcome(0, &[&rep])]).expect("add_last");
+        let (_, pending) = sink.finish().expect("finish");
+        pending.write().expect("write");
+        assert_eq!(curve_means(only.path()), rep);
+
+        let none = tempfile::tempdir().expect("tempdir");
+        let (_, pending) = Sink::new(&study, none.path(), options)
+            .finish()
+            .expect("finish");
+        pending.write().expect("write");
+        assert_eq!(curve_means(none.path()), Vec::<f64>::new());
+    }
+
+    /// Writing the pending tables one after another, off the workers, gives the same files byte for byte.
+    #[test]
+    fn written_serially_the_tables_are_the_same_files() {
+        let study = study();
+        let points = study.processing.normalise_points;
+        let (one, two) = (vec![1.5; points], vec![2.5; points]);
+        let options = TableOptions {
+            samples: true,
+            curve_sds: true,
+        };
+        let write = |serially: bool| {
+            let dir = tempfile::tempdir().expect("tempdir");
+            let mut sink = Sink::new(&study, dir.path(), options);
+            sink.add(&[outcome(0, &[&one, &two])]).expect("add");
+            sink.add_last(&[outcome(3, &[&two])]).expect("add_last");
+            let (_, pending) = sink.finish().expect("finish");
+            let handle = std::thread::spawn(move || {
+                if serially {
+                    pending.write_serially()
+                } else {
+                    pending.write()
+                }
+            });
+            handle.join().expect("writer").expect("written");
+            dir
+        };
+        let (parallel, serial) = (write(false), write(true));
+        let mut names: Vec<String> = std::fs::read_dir(parallel.path())
+            .expect("dir")
+            .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert!(
+            names.len() >= 10 && names.contains(&"samples.csv".to_string()),
+            "{names:?}"
+        );
+        for name in &names {
+            let read = |dir: &tempfile::TempDir| std::fs::read(dir.path().join(name)).expect(name);
+            assert!(read(&parallel) == read(&serial), "{name} differs");
+        }
     }
 }
