@@ -69,8 +69,8 @@ impl Label {
     pub fn gaps(&self) -> usize {
         let rows = self.components.first().map_or(0, |c| c.values.len());
         let missing = |c: &Component| {
-            // Summed without an early exit, so that the compiler vectorises it: a label without gaps, the usual
-            // case, costs one pass per component instead of a test per value and component.
+            // A label without gaps, the usual case, costs one pass per component instead of a test per value
+            // and component.
             let values = &c.values[..rows.min(c.values.len())];
             values.iter().filter(|v| v.is_nan()).count()
         };

@@ -49,12 +49,14 @@ impl Writers {
         Ok(Writers { parquet, csv })
     }
 
+    /// Writes `df` to both files, on two workers when `parallel`.
     fn write(
         slot: &mut Option<Writers>,
         dir: &Path,
         name: &str,
         df: &DataFrame,
         digests: &Arc<Digests>,
+        parallel: bool,
     ) -> PolarsResult<()> {
         let writers = match slot {
             Some(w) => w,
@@ -62,8 +64,7 @@ impl Writers {
         };
         // The two encodings are independent, and encoding is most of a batch's cost in the tables.
         let Writers { parquet, csv } = writers;
-        // Outside the workers (`PendingTables::write_serially`), one after the other.
-        if rayon::current_thread_index().is_none() {
+        if !parallel {
             return parquet.write_batch(df).and_then(|()| csv.write_batch(df));
         }
         let (parquet, csv) = rayon::join(|| parquet.write_batch(df), || csv.write_batch(df));
@@ -182,9 +183,16 @@ impl<'a> Sink<'a> {
         }
         let (dir, digests) = (&self.dir, &self.digests);
         if let Some(df) = &rows.samples {
-            Writers::write(&mut self.samples, dir, "samples", df, digests)?;
+            Writers::write(&mut self.samples, dir, "samples", df, digests, true)?;
         }
-        Writers::write(&mut self.curves_out, dir, "curves", &rows.curves, digests)
+        Writers::write(
+            &mut self.curves_out,
+            dir,
+            "curves",
+            &rows.curves,
+            digests,
+            true,
+        )
     }
 
     /// Keeps each trial's mean curve (rows arrive sorted by trial, then percent).
@@ -228,19 +236,15 @@ impl<'a> Sink<'a> {
     /// analyses), which the returned [`PendingTables`] writes.
     pub fn finish(mut self) -> PolarsResult<(StudyTables, PendingTables)> {
         let study = self.study;
-        let Rows { samples, curves } = match self.last.take() {
-            Some(rows) => rows,
-            None => Rows {
-                samples: None,
-                curves: frames::curves(study, &[])?.drop(&PlSmallStr::from("trial"))?,
-            },
+        let rows = match self.last.take() {
+            Some(rows) => Some(rows),
+            // A table no trial reached still gets its header, from an empty frame.
+            None if self.curves_out.is_none() => Some(self.rows(&[])?),
+            None => None,
         };
-        // A table no trial reached still gets its header, from an empty frame.
-        let samples = match samples {
-            None if self.options.samples && self.samples.is_none() => {
-                Some(frames::samples(study, &[])?)
-            }
-            rows => rows,
+        let (samples, curves) = match rows {
+            Some(Rows { samples, curves }) => (samples, Some(curves)),
+            None => (None, None),
         };
         let mut batched = Vec::new();
         if self.options.samples {
@@ -253,7 +257,7 @@ impl<'a> Sink<'a> {
         batched.push(Batched {
             name: "curves",
             writers: self.curves_out.take(),
-            rows: Some(curves),
+            rows: curves,
         });
         let reps = std::mem::take(&mut self.reps).frame(study)?;
         let trials = std::mem::take(&mut self.trials).frame(study)?;
@@ -330,7 +334,7 @@ impl PendingTables {
             || {
                 self.batched
                     .into_par_iter()
-                    .try_for_each(|b| b.finish(dir, digests))
+                    .try_for_each(|b| b.finish(dir, digests, true))
             },
             || {
                 self.tables
@@ -345,7 +349,7 @@ impl PendingTables {
     pub fn write_serially(mut self) -> PolarsResult<()> {
         let (dir, digests) = (&self.dir, &self.digests);
         for b in self.batched {
-            b.finish(dir, digests)?;
+            b.finish(dir, digests, false)?;
         }
         for (name, df) in &mut self.tables {
             write_whole(dir, name, df, digests)?;
@@ -368,9 +372,9 @@ struct Batched {
 }
 
 impl Batched {
-    fn finish(mut self, dir: &Path, digests: &Arc<Digests>) -> PolarsResult<()> {
+    fn finish(mut self, dir: &Path, digests: &Arc<Digests>, parallel: bool) -> PolarsResult<()> {
         if let Some(df) = &self.rows {
-            Writers::write(&mut self.writers, dir, self.name, df, digests)?;
+            Writers::write(&mut self.writers, dir, self.name, df, digests, parallel)?;
         }
         match self.writers {
             Some(w) => w.finish(),
