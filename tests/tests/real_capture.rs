@@ -152,6 +152,17 @@ fn a_missing_marker_lists_the_labels_the_file_has() {
 }
 
 #[test]
+fn two_markers_may_be_mapped_to_one_label() {
+    // The capture's columns are moved into the pipeline, not copied; a label two markers share must still
+    // reach both. With RLWR read from the radial styloid too, the wrist's midpoint is that marker, and the
+    // front raise's angles need nothing else of the wrist.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let protocol = example_variant(dir.path(), "RLWR: STYLu", "RLWR: STYLr");
+    let o = run(&protocol, &dir.path().join("out"));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+#[test]
 fn sessions_of_a_trials_table_are_part_of_every_key() {
     let dir = tempfile::tempdir().expect("tempdir");
     let protocol = example_variant(

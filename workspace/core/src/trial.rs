@@ -295,7 +295,7 @@ pub fn run<'p>(
     let mut warnings = Vec::new();
 
     // Source.
-    let captured = capture(study, index, plugins.source)?;
+    let mut captured = capture(study, index, plugins.source)?;
     // Other sections (force plates, model outputs) keep their own rates and lengths; the markers set the frames.
     let frames = captured
         .columns
@@ -323,8 +323,15 @@ pub fn run<'p>(
     let max_run = (exercise.validity.max_gap_s * rate).floor() as usize;
     let mut markers = Table::new().with_meta(serde_json::json!({ "rate_hz": rate, "units": "m" }));
     let mut gap_report = GapReport::default();
-    for name in &study.markers {
-        let label = study.marker_map.get(name).unwrap_or(name);
+    let labels: Vec<&String> = study
+        .markers
+        .iter()
+        .map(|name| study.marker_map.get(name).unwrap_or(name))
+        .collect();
+    for (name, &label) in study.markers.iter().zip(&labels) {
+        // A column is moved out of the capture rather than copied, unless another marker is mapped to the
+        // same label and will need it too.
+        let shared = labels.iter().filter(|&&l| l == label).count() > 1;
         let Some(stem) = marker_stem(&captured, label) else {
             let what = if label == name {
                 format!("marker `{name}`")
@@ -342,14 +349,18 @@ pub fn run<'p>(
         for axis in ["x", "y", "z"] {
             let column = format!("{name}.{axis}");
             let mut values = captured
-                .get(&format!("{stem}.{axis}"))
+                .columns
+                .iter_mut()
+                .find(|(n, _)| {
+                    n.strip_suffix(axis).and_then(|n| n.strip_suffix('.')) == Some(stem.as_str())
+                })
+                .map(|(_, v)| if shared { v.clone() } else { std::mem::take(v) })
                 .ok_or_else(|| {
                     data(
                         trial,
                         format!("marker `{label}` has no `{stem}.{axis}` column in the capture"),
                     )
-                })?
-                .to_vec();
+                })?;
             if values.len() != frames {
                 return Err(output(
                     trial,
@@ -388,9 +399,13 @@ pub fn run<'p>(
         .map(|(_, v)| v.as_mut_slice())
         .collect();
     filter.apply_columns(&mut columns);
-    let missing_frame: Vec<bool> = (0..frames)
-        .map(|i| markers.columns.iter().any(|(_, v)| !v[i].is_finite()))
-        .collect();
+    // Column by column, so that each pass is a straight run over one column's memory.
+    let mut missing_frame = vec![false; frames];
+    for (_, values) in &markers.columns {
+        for (missing, v) in missing_frame.iter_mut().zip(values) {
+            *missing |= !v.is_finite();
+        }
+    }
 
     // Exercise: generalized coordinates.
     let ex = Instances::get(
@@ -440,6 +455,12 @@ pub fn run<'p>(
         ));
     }
     let kinematics = derivatives(&angles, rate);
+    let mut incomplete = vec![false; frames];
+    for k in &kinematics {
+        for (missing, v) in incomplete.iter_mut().zip(k) {
+            *missing |= !v.is_finite();
+        }
+    }
 
     // Repetitions on the driving coordinate.
     let drive = if driving == "theta_u" {
@@ -451,7 +472,7 @@ pub fn run<'p>(
     let windows = reps::segment(drive, target);
     let missing = |from: usize, to: usize| {
         (from..=to)
-            .filter(|&i| missing_frame[i] || kinematics.iter().any(|k| !k[i].is_finite()))
+            .filter(|&i| missing_frame[i] || incomplete[i])
             .count()
     };
     let mut judged = reps::judge(
@@ -499,9 +520,6 @@ pub fn run<'p>(
     let torques = model
         .call(&torque_request, &kin_table)
         .map_err(plugin_error(trial))?;
-    let incomplete: Vec<bool> = (0..frames)
-        .map(|i| kinematics.iter().any(|k| !k[i].is_finite()))
-        .collect();
     check_columns(
         trial,
         plugins.model,

@@ -34,15 +34,30 @@ fn lagrange(xs: &[f64], ys: &[f64], x: f64) -> f64 {
     sum
 }
 
+/// The first sample from `from` on that is not finite, or `values.len()`. Most columns have none, so the
+/// samples are tested a block at a time, a test the compiler can do several lanes at once, and only a block
+/// with a gap is searched sample by sample.
+fn next_missing(values: &[f64], from: usize) -> usize {
+    let mut at = from.min(values.len());
+    for block in values[at..].chunks(16) {
+        if block.iter().fold(true, |all, v| all & v.is_finite()) {
+            at += block.len();
+        } else {
+            return at + block.iter().take_while(|v| v.is_finite()).count();
+        }
+    }
+    at
+}
+
 /// Fills every interior run of at most `max_run` missing samples in place.
 pub fn fill(values: &mut [f64], max_run: usize) -> GapReport {
     let mut report = GapReport::default();
     let n = values.len();
     let mut i = 0;
-    while i < n {
-        if values[i].is_finite() {
-            i += 1;
-            continue;
+    loop {
+        i = next_missing(values, i);
+        if i >= n {
+            break;
         }
         let start = i;
         while i < n && !values[i].is_finite() {
@@ -85,6 +100,29 @@ pub fn fill(values: &mut [f64], max_run: usize) -> GapReport {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_next_missing_sample_is_found_across_block_edges() {
+        let clean = vec![1.0; 40];
+        assert_eq!(next_missing(&clean, 0), 40);
+        assert_eq!(next_missing(&clean, 39), 40);
+        assert_eq!(next_missing(&clean, 40), 40);
+        assert_eq!(next_missing(&clean, 99), 40);
+        assert_eq!(next_missing(&[], 0), 0);
+        // Each position around the 16-sample blocks, from the start and from just before it.
+        for at in [0, 1, 14, 15, 16, 17, 31, 32, 33, 39] {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut v = clean.clone();
+                v[at] = bad;
+                assert_eq!(next_missing(&v, 0), at, "{at} {bad}");
+                assert_eq!(next_missing(&v, at.saturating_sub(1)), at, "{at} {bad}");
+                assert_eq!(next_missing(&v, at + 1), 40, "past {at}");
+            }
+        }
+        let mut two = clean.clone();
+        (two[20], two[5]) = (f64::NAN, f64::NAN);
+        assert_eq!(next_missing(&two, 6), 20);
+    }
 
     #[test]
     fn a_short_gap_in_a_cubic_is_filled_exactly() {
