@@ -399,13 +399,7 @@ pub fn run<'p>(
         .map(|(_, v)| v.as_mut_slice())
         .collect();
     filter.apply_columns(&mut columns);
-    // Column by column, so that each pass is a straight run over one column's memory.
-    let mut missing_frame = vec![false; frames];
-    for (_, values) in &markers.columns {
-        for (missing, v) in missing_frame.iter_mut().zip(values) {
-            *missing |= !v.is_finite();
-        }
-    }
+    let missing_frame = frames_missing(markers.columns.iter().map(|(_, v)| v.as_slice()), frames);
 
     // Exercise: generalized coordinates.
     let ex = Instances::get(
@@ -455,12 +449,7 @@ pub fn run<'p>(
         ));
     }
     let kinematics = derivatives(&angles, rate);
-    let mut incomplete = vec![false; frames];
-    for k in &kinematics {
-        for (missing, v) in incomplete.iter_mut().zip(k) {
-            *missing |= !v.is_finite();
-        }
-    }
+    let incomplete = frames_missing(kinematics.iter().map(Vec::as_slice), frames);
 
     // Repetitions on the driving coordinate.
     let drive = if driving == "theta_u" {
@@ -754,6 +743,18 @@ fn labels_in(captured: &Table) -> String {
     } else {
         format!("{} markers: {}", labels.len(), labels.join(", "))
     }
+}
+
+/// Whether each of `frames` frames lacks a finite value in any of `columns`. Column by column, so that each
+/// pass is a straight run over one column's memory rather than a reach into every column at each frame.
+fn frames_missing<'a>(columns: impl Iterator<Item = &'a [f64]>, frames: usize) -> Vec<bool> {
+    let mut missing = vec![false; frames];
+    for values in columns {
+        for (m, v) in missing.iter_mut().zip(values) {
+            *m |= !v.is_finite();
+        }
+    }
+    missing
 }
 
 /// θ and its first two derivatives for both coordinates.
