@@ -80,8 +80,10 @@ impl Model for Exoskeleton {
         };
         let upper = segment(&request.subject.upper_arm);
         let fore = segment(&request.subject.forearm);
-        let bare = two_link_arm(upper, fore, None, request.gravity);
-        let chain = rig.with_arm(bare.clone(), engaged);
+        let arm = two_link_arm(upper, fore, None, request.gravity);
+        // Reduced to their constants once: a trial has thousands of samples.
+        let chain = rig.with_arm(arm.clone(), engaged).lumped();
+        let bare = arm.lumped();
         let params = Params::new(&rig, &request.subject, engaged);
 
         let mut table = model_reply::per_sample(kinematics, |s| {

@@ -100,8 +100,9 @@ impl Model for FreeWeight {
         };
         let upper = segment(&request.subject.upper_arm);
         let fore = segment(&request.subject.forearm);
-        let chain = two_link_arm(upper, fore, Some(load), request.gravity);
-        let bare = two_link_arm(upper, fore, None, request.gravity);
+        // Reduced to their constants once: a trial has thousands of samples.
+        let chain = two_link_arm(upper, fore, Some(load), request.gravity).lumped();
+        let bare = two_link_arm(upper, fore, None, request.gravity).lumped();
         let direction = match request.driven_joint.as_str() {
             "shoulder" => Vector2::new(1.0, 1.0),
             "elbow" => Vector2::new(0.0, 1.0),

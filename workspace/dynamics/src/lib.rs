@@ -6,10 +6,12 @@
 pub mod arm;
 pub mod chain;
 mod geometry;
+pub mod lumped;
 pub mod motion;
 
 pub use arm::{HandLoad, Segment, two_link_arm};
 pub use chain::{Body, Chain, ForceParts, Frame, JointTorques, Point, Sample, Spring};
+pub use lumped::Lumped;
 pub use motion::Motion;
 
 /// Standard gravity, m/s². The paper's numbers (14.92 N·m …) are reproduced with 9.81.

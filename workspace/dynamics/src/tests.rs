@@ -353,3 +353,122 @@ fn a_sample_is_the_torques_and_both_inertias_asked_apart() {
         }
     }
 }
+
+/// Bodies off their links' axes on every frame, and springs between every pair of frames: every constant of
+/// [`crate::Lumped`] is non-zero here.
+fn everything_chain() -> Chain {
+    let mut chain = loaded_sprung_arm();
+    for (frame, along, across) in [
+        (Frame::Upper, 0.12, 0.035),
+        (Frame::Fore, 0.21, -0.045),
+        (Frame::Ground, 0.05, -0.3),
+    ] {
+        chain.bodies.push(Body {
+            name: format!("{frame:?} lump"),
+            mass: 0.4,
+            inertia: 0.0007,
+            com: Point::on(frame, along, across),
+        });
+    }
+    let frames = [Frame::Ground, Frame::Upper, Frame::Fore];
+    for (i, a) in frames.into_iter().enumerate() {
+        for b in frames {
+            chain.springs.push(Spring {
+                name: format!("{a:?} to {b:?}"),
+                stiffness: 100.0 + 37.0 * i as f64,
+                a: Point::on(a, 0.07, -0.02),
+                b: Point::on(b, -0.04, 0.09),
+            });
+        }
+    }
+    chain
+}
+
+#[test]
+fn the_lumped_arm_equals_the_closed_form() {
+    let (u, f) = male();
+    for fh in [0.0, 1.0, 3.0] {
+        let load = HandLoad {
+            mass: fh,
+            inertia: 0.002,
+        };
+        let lumped = two_link_arm(u, f, Some(load), G).lumped();
+        for s in states() {
+            let (qu, qf) = closed_form(&u, &f, fh, 0.002, s);
+            let total = lumped
+                .inverse_dynamics(
+                    &Vector2::new(s[0], s[3]),
+                    &Vector2::new(s[1], s[4]),
+                    &Vector2::new(s[2], s[5]),
+                )
+                .total();
+            assert!(close(total[0], qu, 1e-12), "Q_u {} vs {qu}", total[0]);
+            assert!(close(total[1], qf, 1e-12), "Q_f {} vs {qf}", total[1]);
+        }
+    }
+}
+
+#[test]
+fn lumped_gravity_and_springs_are_the_derivative_of_the_potential() {
+    let chain = everything_chain();
+    let lumped = chain.lumped();
+    let h = 1e-6;
+    for s in states() {
+        let q = Vector2::new(s[0], s[3]);
+        let still = lumped.inverse_dynamics(&q, &Vector2::zeros(), &Vector2::zeros());
+        let analytic = still.gravity + still.spring;
+        assert_eq!(still.inertial, Vector2::zeros());
+        for k in 0..2 {
+            let mut dq = Vector2::zeros();
+            dq[k] = h;
+            let numeric = (chain.potential(&(q + dq)) - chain.potential(&(q - dq))) / (2.0 * h);
+            assert!(
+                close(analytic[k], numeric, 1e-7),
+                "coordinate {k}: {} vs {numeric}",
+                analytic[k]
+            );
+        }
+    }
+}
+
+/// The lumped constants are the general chain's sums taken in another order: the same sample to rounding.
+#[test]
+fn a_lumped_sample_is_the_general_chains_to_rounding() {
+    let chain = everything_chain();
+    let (u, f) = male();
+    let bare = two_link_arm(u, f, None, G);
+    let (lumped, lumped_bare) = (chain.lumped(), bare.lumped());
+    for s in states() {
+        let (q, qd, qdd) = (
+            Vector2::new(s[0], s[3]),
+            Vector2::new(s[1], s[4]),
+            Vector2::new(s[2], s[5]),
+        );
+        let general = chain.inverse_dynamics(&q, &qd, &qdd);
+        let fast = lumped.inverse_dynamics(&q, &qd, &qdd);
+        for (name, a, b) in [
+            ("inertial", general.inertial, fast.inertial),
+            ("gravity", general.gravity, fast.gravity),
+            ("spring", general.spring, fast.spring),
+        ] {
+            for k in 0..2 {
+                assert!(
+                    close(a[k], b[k], 1e-12),
+                    "{name}[{k}]: {} vs {}",
+                    a[k],
+                    b[k]
+                );
+            }
+        }
+        for direction in [Vector2::new(1.0, 1.0), Vector2::new(0.0, 1.0)] {
+            let one = chain.sample(&bare, (&q, &qd, &qdd), &direction);
+            let other = lumped.sample(&lumped_bare, (&q, &qd, &qdd), &direction);
+            let pairs = one.torques.shoulder.iter().zip(&other.torques.shoulder);
+            for (a, b) in pairs.chain(one.torques.elbow.iter().zip(&other.torques.elbow)) {
+                assert!(close(*a, *b, 1e-12), "{a} vs {b}");
+            }
+            assert!(close(one.inertia, other.inertia, 1e-13));
+            assert!(close(one.bare_inertia, other.bare_inertia, 1e-13));
+        }
+    }
+}
