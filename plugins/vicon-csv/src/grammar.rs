@@ -323,57 +323,6 @@ pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), 
         }
         start += cell.len() + 1;
     }
-    if crate::wide::available() && expected.len() >= 3 {
-        whole_row_agrees(line, framed.as_bytes(), d, &expected)?;
-    }
-    Ok(())
-}
-
-/// [`crate::wide::whole_row`] on `line` (in `framed`, after [`crate::wide::FRONT`] bytes) reads it when, and
-/// only when, its first two cells are counts and the others plain decimals of at most 15 bytes, with each
-/// value [`value`]'s; a row it declines is left as it was.
-#[cfg(test)]
-fn whole_row_agrees(line: &str, framed: &[u8], d: u8, cells: &[&str]) -> Result<(), String> {
-    let n = cells.len() - 2;
-    let (exponents, divisors) = (vec![Some(0); n], vec![1.0; n]);
-    let scale = crate::wide::Scale {
-        exponents: &exponents,
-        divisors: &divisors,
-    };
-    let mut values = vec![Vec::new(); n];
-    let at = crate::wide::FRONT;
-    let row = crate::wide::Line {
-        buffer: framed,
-        at,
-        len: line.len(),
-    };
-    let read = crate::wide::whole_row(&row, d, &scale, &mut values);
-    let count = |cell: &str| digits(cell.as_bytes()).filter(|_| cell.len() <= 15);
-    let frame = count(cells[0]);
-    let sub_frame = count(cells[1]).and_then(|s| u32::try_from(s).ok());
-    let plain = cells[2..]
-        .iter()
-        .all(|c| c.len() <= 15 && plain_decimal(c.as_bytes()).is_some());
-    match read {
-        Some(got) => {
-            if Some(got) != frame.zip(sub_frame) {
-                return Err(format!("{line:?}: frame {got:?} read whole"));
-            }
-            for (cell, column) in cells[2..].iter().zip(&values) {
-                let general = value(cell, false).map(|g| g.map(f64::to_bits));
-                if column.len() != 1 || general != Ok(Some(column[0].to_bits())) {
-                    return Err(format!("{line:?}: {cell:?} read whole as {column:?}"));
-                }
-            }
-        }
-        None if values.iter().any(|c| !c.is_empty()) => {
-            return Err(format!("{line:?}: declined, but left {values:?}"));
-        }
-        None if frame.is_some() && sub_frame.is_some() && plain => {
-            return Err(format!("{line:?}: a row of plain cells declined"));
-        }
-        None => {}
-    }
     Ok(())
 }
 

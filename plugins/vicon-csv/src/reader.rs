@@ -551,20 +551,8 @@ fn row(
     last: bool,
     columns: &mut Columns,
 ) -> Result<(), Problem> {
-    let d = delimiter.as_char() as u8;
-    let scale = wide::Scale {
-        exponents: &header.divisor_exponents,
-        divisors: &header.divisors,
-    };
-    if wide && columns.values.len() + 2 == header.width {
-        let line = wide::Line { buffer, at, len };
-        if let Some((frame, sub_frame)) = wide::whole_row(&line, d, &scale, &mut columns.values) {
-            columns.frame.push(frame);
-            columns.sub_frame.push(sub_frame);
-            return Ok(());
-        }
-    }
     let mut ends = std::mem::take(&mut columns.ends);
+    let d = delimiter.as_char() as u8;
     let padded = &buffer[at..];
     let ascii = if wide {
         wide::cell_ends(padded, len, d, &mut ends)
@@ -587,6 +575,10 @@ fn row(
         ends.push(len);
     }
     let line = &padded[..len];
+    let scale = wide::Scale {
+        exponents: &header.divisor_exponents,
+        divisors: &header.divisors,
+    };
     // Reads plain decimals from a column on, for as long as there are; where the next column starts.
     let run = |(from, to): (usize, usize), ends: &[usize], values: &mut [Vec<f64>]| {
         if wide {

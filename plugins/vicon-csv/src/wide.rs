@@ -1,8 +1,6 @@
 //! Data rows read sixteen bytes at a time with the x86-64 vector instructions (SSE4.1), where the processor
-//! has them: each cell's end found from its start, then
-//! its digits turned into an integer in a few vector steps, without a loop over its bytes. Reading numbers was
-//! most of the time spent on a file. A row with an odd cell has every delimiter found first ([`cell_ends`]),
-//! and its plain cells read in runs between the odd ones ([`plain_run`]).
+//! has them: every delimiter of a row found first, then each cell's digits turned into an integer in a few
+//! vector steps, without a loop over its bytes. Reading numbers was most of the time spent on a file.
 //!
 //! A cell is loaded as the sixteen bytes that end where it ends, so that its last digit is always in the last
 //! lane: the digits need no shuffle into place, only the point taken out. That needs sixteen readable bytes
@@ -132,56 +130,11 @@ pub(crate) fn plain_run(
     }
 }
 
-/// A data row as [`whole_row`] reads it: the line is `buffer[at..at + len]`, without its line ending, with
-/// [`FRONT`] readable bytes before it and [`SLACK`] after.
-pub(crate) struct Line<'a> {
-    pub buffer: &'a [u8],
-    pub at: usize,
-    pub len: usize,
-}
-
-/// Reads a row that is exactly `values.len() + 2` cells: a frame and a sub-frame of digits, then one plain
-/// decimal of at most 15 bytes per column (the cells [`plain_run`] reads), pushing each value onto its column;
-/// returns the frame and the sub-frame. Each cell's end is found from its start as it is read, so the row
-/// needs no pass of its own for its delimiters. Any other row (a gap, an odd or long cell, a trailing
-/// delimiter, too few or too many cells) is left to the general reader: `None`, with nothing pushed. `None`
-/// also when [`available`] is false.
-pub(crate) fn whole_row(
-    line: &Line,
-    delimiter: u8,
-    scale: &Scale,
-    values: &mut [Vec<f64>],
-) -> Option<(u64, u32)> {
-    let fits = line.at >= FRONT
-        && line
-            .at
-            .checked_add(line.len)
-            .and_then(|stop| stop.checked_add(SLACK))
-            .is_some_and(|end| end <= line.buffer.len())
-        && !values.is_empty()
-        && scale.exponents.len() >= values.len()
-        && scale.divisors.len() >= values.len();
-    if !fits || !available() {
-        return None;
-    }
-    #[cfg(target_arch = "x86_64")]
-    {
-        // SAFETY: SSE4.1 is present, and the line has the room before and after it that
-        // `x86::whole_row` needs (checked above).
-        unsafe { x86::whole_row(line, delimiter, scale, values) }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        let _ = (delimiter, scale, values);
-        None
-    }
-}
-
 #[cfg(target_arch = "x86_64")]
 mod x86 {
     use std::arch::x86_64::*;
 
-    use super::{Line, Row, Scale};
+    use super::{Row, Scale};
     use crate::grammar::Decimal;
 
     /// `TAIL[n]` selects the last `n` lanes: a cell of `n` bytes in a window that ends where it ends.
@@ -307,82 +260,6 @@ mod x86 {
             unsafe { values.get_unchecked_mut(i) }.push(v);
         }
         to
-    }
-
-    /// The end of the cell that starts at `p`: its delimiter, or `stop` (the line's end) when that comes
-    /// first, or 16 bytes on when neither does within them.
-    ///
-    /// # Safety
-    /// SSE2; 16 bytes are readable at `base + p`.
-    #[target_feature(enable = "sse2")]
-    #[inline]
-    unsafe fn cell_end(base: *const u8, p: usize, stop: usize, spread: __m128i) -> usize {
-        // SAFETY: the caller's contract.
-        let chunk = unsafe { _mm_loadu_si128(base.add(p).cast()) };
-        let hits = _mm_movemask_epi8(_mm_cmpeq_epi8(chunk, spread)) as u32 | 0x1_0000;
-        (p + hits.trailing_zeros() as usize).min(stop)
-    }
-
-    /// # Safety
-    /// SSE4.1; `FRONT <= line.at`, `line.at + line.len + SLACK <= line.buffer.len()`, `values` is not empty,
-    /// and `scale.exponents` and `scale.divisors` hold at least `values.len()` entries.
-    #[target_feature(enable = "sse4.1")]
-    pub(super) unsafe fn whole_row(
-        line: &Line,
-        delimiter: u8,
-        scale: &Scale,
-        values: &mut [Vec<f64>],
-    ) -> Option<(u64, u32)> {
-        let base = line.buffer.as_ptr();
-        let stop = line.at + line.len;
-        let spread = _mm_set1_epi8(delimiter as i8);
-        // A cell of 1 to 15 bytes ends at a delimiter or at `stop`: a longer one may not have ended at all.
-        let short = |start: usize, end: usize| (end - start).wrapping_sub(1) < 15;
-        let mut p = line.at;
-        let counter = |p: &mut usize| -> Option<u64> {
-            // SAFETY: `*p <= stop` (each cell but the last ends before it), and SLACK bytes follow it.
-            let end = unsafe { cell_end(base, *p, stop, spread) };
-            if !short(*p, end) || end == stop {
-                return None;
-            }
-            let n = crate::grammar::digits(&line.buffer[*p..end]);
-            *p = end + 1;
-            n
-        };
-        let frame = counter(&mut p)?;
-        let sub_frame = u32::try_from(counter(&mut p)?).ok()?;
-        let last = values.len() - 1;
-        for i in 0..values.len() {
-            // SAFETY: as for the counters: `p <= stop`.
-            let end = unsafe { cell_end(base, p, stop, spread) };
-            let len = end - p;
-            // Every cell but the last ends before the line does, and the last at its end.
-            let placed = if i == last { end == stop } else { end < stop };
-            let read = if short(p, end) && placed {
-                // SAFETY: `FRONT <= line.at <= p < end`, so the 16 bytes before `end` are inside the buffer,
-                // and `1 <= len <= 15`.
-                unsafe { decimal(base.add(end - 16), *base.add(p), len) }
-            } else {
-                None
-            };
-            let Some(d) = read else {
-                for column in &mut values[..i] {
-                    column.pop();
-                }
-                return None;
-            };
-            // SAFETY: `i < values.len()`, within both (the caller's contract).
-            let v = unsafe {
-                match *scale.exponents.get_unchecked(i) {
-                    Some(e) => d.over_power_of_ten(e),
-                    None => d.value() / *scale.divisors.get_unchecked(i),
-                }
-            };
-            // SAFETY: `i < values.len()`.
-            unsafe { values.get_unchecked_mut(i) }.push(v);
-            p = end + 1;
-        }
-        Some((frame, sub_frame))
     }
 
     /// The cell of `len` bytes that ends at `window + 16`; `first` is its first byte.
@@ -579,86 +456,6 @@ mod tests {
             ends: &ends,
         };
         assert_eq!(plain_run(&row, (2, 6), &scale, &mut values), 2);
-    }
-
-    #[test]
-    fn a_whole_row_is_read_only_when_every_cell_is_plain_and_in_place() {
-        if !available() {
-            return;
-        }
-        // Three value columns: millimetres to metres, metres, and a divisor that is no power of ten.
-        let exponents = [Some(3), Some(0), None];
-        let divisors = [1000.0, 1.0, 2.5];
-        let scale = Scale {
-            exponents: &exponents,
-            divisors: &divisors,
-        };
-        let cases = [
-            ("1,0,12.5,-3,0.0001", Some((1, 0))),
-            ("17,3,+1,.5,-0.", Some((17, 3))),
-            ("9,0,123456789012345,1,2", Some((9, 0))),
-            ("1,0,12.5,,3", None),
-            ("1,0,12.5,-3,", None),
-            ("1,0,12.5,-3,0.0001,", None),
-            ("1,0,12.5,-3", None),
-            ("1,0,12.5,-3,4,5", None),
-            ("1,0,1234567.12345678,1,2", None),
-            ("1,0,1234567890123456,1,2", None),
-            ("12.0,0,1,2,3", None),
-            ("1,4294967296,1,2,3", None),
-            (",0,1,2,3", None),
-            ("1,,1,2,3", None),
-            ("1,0,1e5,2,3", None),
-            ("1,0,1,2,3é", None),
-            ("1,0,1;2,3,4", None),
-            ("1,0 ,1,2,3", None),
-            ("", None),
-        ];
-        // What follows the line (the next line's delimiters and digits) must not be read as part of it.
-        for after in [
-            &b"\n9,9,9,9,9,9,9,9,9"[..],
-            b",,,,,,,,,,,,,,,,",
-            b"7777777777777777",
-        ] {
-            for (line, expected) in cases {
-                let mut buffer = vec![b','; FRONT];
-                buffer.extend_from_slice(line.as_bytes());
-                buffer.extend_from_slice(after);
-                buffer.extend_from_slice(&[b'5'; SLACK]);
-                let row = Line {
-                    buffer: &buffer,
-                    at: FRONT,
-                    len: line.len(),
-                };
-                let mut values = vec![vec![0.25]; 3];
-                let read = whole_row(&row, b',', &scale, &mut values);
-                assert_eq!(read, expected, "{line:?}");
-                if read.is_none() {
-                    assert_eq!(values, vec![vec![0.25]; 3], "{line:?} left as it was");
-                    continue;
-                }
-                // The standard parser rounds correctly: the value in metres is the decimal with its exponent
-                // moved, and the last column's is the decimal over 2.5.
-                let cells: Vec<&str> = line.split(',').skip(2).collect();
-                let metres =
-                    |cell: &str, e: u32| format!("{cell}e-{e}").parse::<f64>().expect("a number");
-                assert_eq!(values[0], [0.25, metres(cells[0], 3)], "{line:?}");
-                assert_eq!(values[1], [0.25, metres(cells[1], 0)], "{line:?}");
-                let last = cells[2].parse::<f64>().expect("a number") / 2.5;
-                assert_eq!(values[2], [0.25, last], "{line:?}");
-            }
-        }
-        // A line without room before or after it is left to the general reader.
-        let buffer = b"1,0,1,2,3".to_vec();
-        let row = Line {
-            buffer: &buffer,
-            at: 0,
-            len: buffer.len(),
-        };
-        assert_eq!(
-            whole_row(&row, b',', &scale, &mut vec![Vec::new(); 3]),
-            None
-        );
     }
 
     #[test]
