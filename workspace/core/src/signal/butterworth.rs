@@ -28,19 +28,16 @@ impl Section {
     }
 }
 
-/// Lanes filtered in step by [`LowPass::apply_columns`].
-const LANES: usize = 4;
-
 impl Section {
-    /// [`Section::run`] on four signals at once, each lane computed exactly as `run` computes it.
-    fn run_lanes(&self, x: &mut [[f64; LANES]]) {
+    /// [`Section::run`] on `N` signals at once, each lane computed exactly as `run` computes it.
+    fn run_lanes<const N: usize>(&self, x: &mut [[f64; N]]) {
         let Some(&x0) = x.first() else { return };
         let mut z1 = x0.map(|v| (1.0 - self.b[0]) * v);
         let mut z2 = x0.map(|v| (self.b[2] - self.a[1]) * v);
         for v in x.iter_mut() {
             let input = *v;
-            let mut y = [0.0; LANES];
-            for l in 0..LANES {
+            let mut y = [0.0; N];
+            for l in 0..N {
                 y[l] = self.b[0] * input[l] + z1[l];
                 z1[l] = self.b[1] * input[l] - self.a[0] * y[l] + z2[l];
                 z2[l] = self.b[2] * input[l] - self.a[1] * y[l];
@@ -115,12 +112,14 @@ impl LowPass {
     }
 
     /// [`LowPass::apply`] on every column, with the same result to the bit. A column's recursion waits on each of
-    /// its samples in turn and leaves the processor's arithmetic units idle, so columns without gaps and of one
-    /// length go through four at a time, in step; the rest one by one.
+    /// its samples in turn: each step is four dependent operations, and the processor's arithmetic units stand
+    /// idle meanwhile unless other columns' steps fill them. So columns without gaps and of one length go
+    /// through eight at a time, in step (eight lanes of state still fit the vector registers), then four, and
+    /// the rest one by one.
     pub fn apply_columns(&self, columns: &mut [&mut [f64]]) {
         let (mut whole, rest): (Vec<&mut &mut [f64]>, Vec<&mut &mut [f64]>) = columns
             .iter_mut()
-            .partition(|c| c.len() >= 4 && c.iter().all(|v| v.is_finite()));
+            .partition(|c| c.len() >= 4 && super::gaps::next_missing(c, 0) == c.len());
         for c in rest {
             self.apply(c);
         }
@@ -130,9 +129,13 @@ impl LowPass {
             let n = whole[i].len();
             let same = whole[i..].iter().take_while(|c| c.len() == n).count();
             let mut k = i;
-            while k + LANES <= i + same {
-                self.apply_lanes(&mut whole[k..k + LANES]);
-                k += LANES;
+            while k + 8 <= i + same {
+                self.apply_lanes::<8>(&mut whole[k..k + 8]);
+                k += 8;
+            }
+            if k + 4 <= i + same {
+                self.apply_lanes::<4>(&mut whole[k..k + 4]);
+                k += 4;
             }
             for c in &mut whole[k..i + same] {
                 self.apply_run(c);
@@ -141,12 +144,12 @@ impl LowPass {
         }
     }
 
-    /// [`LowPass::apply_run`] on `LANES` whole columns of one length.
-    fn apply_lanes(&self, columns: &mut [&mut &mut [f64]]) {
+    /// [`LowPass::apply_run`] on `N` whole columns of one length.
+    fn apply_lanes<const N: usize>(&self, columns: &mut [&mut &mut [f64]]) {
         let n = columns[0].len();
         let pad = self.pad.min(n - 1);
-        let lane = |i: usize| -> [f64; LANES] { std::array::from_fn(|l| columns[l][i]) };
-        let mut buf: Vec<[f64; LANES]> = Vec::with_capacity(n + 2 * pad);
+        let lane = |i: usize| -> [f64; N] { std::array::from_fn(|l| columns[l][i]) };
+        let mut buf: Vec<[f64; N]> = Vec::with_capacity(n + 2 * pad);
         let (first, last) = (lane(0), lane(n - 1));
         buf.extend((1..=pad).rev().map(|k| {
             let x = lane(k);
@@ -209,8 +212,8 @@ mod tests {
         middle.iter().map(|v| v.abs()).fold(0.0, f64::max)
     }
 
-    /// Columns in step give what each column alone gives, to the bit: whole columns of two lengths (a group of
-    /// four and a remainder), one with a gap and one too short to filter.
+    /// Columns in step give what each column alone gives, to the bit: whole columns of two lengths (groups of
+    /// eight and four and a remainder), one with a gap and one too short to filter.
     #[test]
     fn columns_in_step_match_each_column_alone_bit_for_bit() {
         let signal = |phase: f64, n: usize| -> Vec<f64> {
@@ -218,7 +221,8 @@ mod tests {
                 .map(|i| (i as f64 * 0.07 + phase).sin() + 0.1 * (i as f64 * 1.3 + phase).cos())
                 .collect()
         };
-        let mut columns: Vec<Vec<f64>> = (0..7).map(|k| signal(k as f64, 300)).collect();
+        // Thirteen of one length: a group of eight, one of four and one alone.
+        let mut columns: Vec<Vec<f64>> = (0..13).map(|k| signal(k as f64, 300)).collect();
         columns.push(signal(9.0, 120));
         columns.push(signal(10.0, 120));
         let mut gap = signal(11.0, 300);

@@ -37,7 +37,7 @@ fn lagrange(xs: &[f64], ys: &[f64], x: f64) -> f64 {
 /// The first sample from `from` on that is not finite, or `values.len()`. Most columns have none, so the
 /// samples are tested a block at a time, a test the compiler can do several lanes at once, and only a block
 /// with a gap is searched sample by sample.
-fn next_missing(values: &[f64], from: usize) -> usize {
+pub(super) fn next_missing(values: &[f64], from: usize) -> usize {
     let mut at = from.min(values.len());
     for block in values[at..].chunks(16) {
         if block.iter().fold(true, |all, v| all & v.is_finite()) {
