@@ -29,12 +29,14 @@ impl Section {
 }
 
 impl Section {
-    /// [`Section::run`] on `N` signals at once, each lane computed exactly as `run` computes it.
-    fn run_lanes<const N: usize>(&self, x: &mut [[f64; N]]) {
-        let Some(&x0) = x.first() else { return };
+    /// [`Section::run`] on `N` signals at once, from the last sample to the first when `backward`, each lane
+    /// computed exactly as `run` computes it.
+    fn run_lanes<const N: usize>(&self, x: &mut [[f64; N]], backward: bool) {
+        let start = if backward { x.last() } else { x.first() };
+        let Some(&x0) = start else { return };
         let mut z1 = x0.map(|v| (1.0 - self.b[0]) * v);
         let mut z2 = x0.map(|v| (self.b[2] - self.a[1]) * v);
-        for v in x.iter_mut() {
+        let mut step = |v: &mut [f64; N]| {
             let input = *v;
             let mut y = [0.0; N];
             for l in 0..N {
@@ -43,6 +45,11 @@ impl Section {
                 z2[l] = self.b[2] * input[l] - self.a[1] * y[l];
             }
             *v = y;
+        };
+        if backward {
+            x.iter_mut().rev().for_each(&mut step);
+        } else {
+            x.iter_mut().for_each(&mut step);
         }
     }
 }
@@ -148,26 +155,28 @@ impl LowPass {
     fn apply_lanes<const N: usize>(&self, columns: &mut [&mut &mut [f64]]) {
         let n = columns[0].len();
         let pad = self.pad.min(n - 1);
-        let lane = |i: usize| -> [f64; N] { std::array::from_fn(|l| columns[l][i]) };
-        let mut buf: Vec<[f64; N]> = Vec::with_capacity(n + 2 * pad);
-        let (first, last) = (lane(0), lane(n - 1));
-        buf.extend((1..=pad).rev().map(|k| {
-            let x = lane(k);
-            std::array::from_fn(|l| 2.0 * first[l] - x[l])
-        }));
-        buf.extend((0..n).map(lane));
-        buf.extend((1..=pad).map(|k| {
-            let x = lane(n - 1 - k);
-            std::array::from_fn(|l| 2.0 * last[l] - x[l])
-        }));
-        for s in &self.sections {
-            s.run_lanes(&mut buf);
+        // Each column copied into its lane in one pass down the column, then the ends reflected from the
+        // copy, so that no sample is fetched through a column's bounds check more than once.
+        let mut buf: Vec<[f64; N]> = vec![[0.0; N]; n + 2 * pad];
+        for (l, column) in columns.iter().enumerate() {
+            for (b, v) in buf[pad..pad + n].iter_mut().zip(column.iter()) {
+                b[l] = *v;
+            }
         }
-        buf.reverse();
-        for s in &self.sections {
-            s.run_lanes(&mut buf);
+        // Odd reflection about each end, as `apply_run` does it.
+        let (first, last) = (buf[pad], buf[pad + n - 1]);
+        for k in 1..=pad {
+            let (before, after) = (buf[pad + k], buf[pad + n - 1 - k]);
+            buf[pad - k] = std::array::from_fn(|l| 2.0 * first[l] - before[l]);
+            buf[pad + n - 1 + k] = std::array::from_fn(|l| 2.0 * last[l] - after[l]);
         }
-        buf.reverse();
+        for s in &self.sections {
+            s.run_lanes(&mut buf, false);
+        }
+        // The backward pass walks the buffer from its end instead of reversing it twice.
+        for s in &self.sections {
+            s.run_lanes(&mut buf, true);
+        }
         for (l, column) in columns.iter_mut().enumerate() {
             for (v, b) in column.iter_mut().zip(&buf[pad..pad + n]) {
                 *v = b[l];
