@@ -55,6 +55,26 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
 }
 
+/// Asserts that `forces` gives the central difference of the chain's potential energy at every test state:
+/// the generalized gravity and spring forces are the potential's gradient, computed independently of them.
+fn assert_gradient_of_potential(chain: &Chain, forces: impl Fn(&Vector2<f64>) -> Vector2<f64>) {
+    let h = 1e-6;
+    for s in states() {
+        let q = Vector2::new(s[0], s[3]);
+        let analytic = forces(&q);
+        for k in 0..2 {
+            let mut dq = Vector2::zeros();
+            dq[k] = h;
+            let numeric = (chain.potential(&(q + dq)) - chain.potential(&(q - dq))) / (2.0 * h);
+            assert!(
+                close(analytic[k], numeric, 1e-7),
+                "coordinate {k} at {q:?}: {} vs {numeric}",
+                analytic[k]
+            );
+        }
+    }
+}
+
 #[test]
 fn general_model_equals_closed_form_at_arbitrary_states() {
     let (u, f) = male();
@@ -173,21 +193,7 @@ fn spring_torque_is_the_derivative_of_its_potential() {
         a: Point::on(Frame::Upper, 0.1, -0.01),
         b: Point::on(Frame::Fore, 0.3, 0.0),
     });
-    let h = 1e-6;
-    for s in states() {
-        let q = Vector2::new(s[0], s[3]);
-        let analytic = chain.spring_forces(&q);
-        for k in 0..2 {
-            let mut dq = Vector2::zeros();
-            dq[k] = h;
-            let numeric = (chain.potential(&(q + dq)) - chain.potential(&(q - dq))) / (2.0 * h);
-            assert!(
-                close(analytic[k], numeric, 1e-7),
-                "coordinate {k}: {} vs {numeric}",
-                analytic[k]
-            );
-        }
-    }
+    assert_gradient_of_potential(&chain, |q| chain.spring_forces(q));
 }
 
 #[test]
@@ -412,23 +418,11 @@ fn the_lumped_arm_equals_the_closed_form() {
 fn lumped_gravity_and_springs_are_the_derivative_of_the_potential() {
     let chain = everything_chain();
     let lumped = chain.lumped();
-    let h = 1e-6;
-    for s in states() {
-        let q = Vector2::new(s[0], s[3]);
-        let still = lumped.inverse_dynamics(&q, &Vector2::zeros(), &Vector2::zeros());
-        let analytic = still.gravity + still.spring;
+    assert_gradient_of_potential(&chain, |q| {
+        let still = lumped.inverse_dynamics(q, &Vector2::zeros(), &Vector2::zeros());
         assert_eq!(still.inertial, Vector2::zeros());
-        for k in 0..2 {
-            let mut dq = Vector2::zeros();
-            dq[k] = h;
-            let numeric = (chain.potential(&(q + dq)) - chain.potential(&(q - dq))) / (2.0 * h);
-            assert!(
-                close(analytic[k], numeric, 1e-7),
-                "coordinate {k}: {} vs {numeric}",
-                analytic[k]
-            );
-        }
-    }
+        still.gravity + still.spring
+    });
 }
 
 /// The lumped constants are the general chain's sums taken in another order: the same sample to rounding.
