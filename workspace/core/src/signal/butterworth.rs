@@ -31,6 +31,7 @@ impl Section {
 impl Section {
     /// [`Section::run`] on `N` signals at once, from the last sample to the first when `backward`, each lane
     /// computed exactly as `run` computes it.
+    #[inline(always)]
     fn run_lanes<const N: usize>(&self, x: &mut [[f64; N]], backward: bool) {
         let start = if backward { x.last() } else { x.first() };
         let Some(&x0) = start else { return };
@@ -52,6 +53,56 @@ impl Section {
             x.iter_mut().for_each(&mut step);
         }
     }
+}
+
+/// Which vector width [`LowPass::apply_columns`] runs its groups of columns with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Lanes {
+    /// What every x86-64 (or other) processor has: eight lanes fill the sixteen 128-bit registers.
+    Portable,
+    /// AVX2: four lanes a register; eight in step still fit its sixteen registers.
+    #[cfg(target_arch = "x86_64")]
+    Avx2,
+    /// AVX-512F: eight lanes a register, up to 24 in step in its 32 registers.
+    #[cfg(target_arch = "x86_64")]
+    Avx512,
+}
+
+impl Lanes {
+    /// The widest this processor has. The standard library remembers the answer.
+    fn best() -> Lanes {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                return Lanes::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Lanes::Avx2;
+            }
+        }
+        Lanes::Portable
+    }
+
+    /// Every width this processor can run, for the tests.
+    #[cfg(test)]
+    fn available() -> Vec<Lanes> {
+        let mut all = vec![Lanes::Portable];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                all.push(Lanes::Avx2);
+            }
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                all.push(Lanes::Avx512);
+            }
+        }
+        all
+    }
+}
+
+thread_local! {
+    /// The interleaved columns of [`LowPass::apply_lanes`], kept for the thread's next trial.
+    static SCRATCH: std::cell::Cell<Vec<f64>> = const { std::cell::Cell::new(Vec::new()) };
 }
 
 /// Per-pass Butterworth low-pass as biquad sections (and a first-order one for odd orders).
@@ -121,9 +172,49 @@ impl LowPass {
     /// [`LowPass::apply`] on every column, with the same result to the bit. A column's recursion waits on each of
     /// its samples in turn: each step is four dependent operations, and the processor's arithmetic units stand
     /// idle meanwhile unless other columns' steps fill them. So columns without gaps and of one length go
-    /// through eight at a time, in step (eight lanes of state still fit the vector registers), then four, and
-    /// the rest one by one.
+    /// through several at a time, in step, and the rest one by one. How many at a time depends on how wide the
+    /// processor's vectors are ([`Lanes`]).
     pub fn apply_columns(&self, columns: &mut [&mut [f64]]) {
+        self.apply_columns_with(Lanes::best(), columns);
+    }
+
+    fn apply_columns_with(&self, lanes: Lanes, columns: &mut [&mut [f64]]) {
+        match lanes {
+            Lanes::Portable => self.columns_in_groups::<false>(columns),
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Lanes::best` and the tests offer `Avx2` only where the processor has AVX2.
+            Lanes::Avx2 => unsafe { self.columns_avx2(columns) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above, for AVX-512F.
+            Lanes::Avx512 => unsafe { self.columns_avx512(columns) },
+        }
+    }
+
+    /// The same arithmetic with 256-bit vectors.
+    ///
+    /// # Safety
+    /// The processor has AVX2.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn columns_avx2(&self, columns: &mut [&mut [f64]]) {
+        self.columns_in_groups::<false>(columns);
+    }
+
+    /// The same arithmetic with 512-bit vectors: one register holds eight lanes, so three groups of eight fit
+    /// the 32 registers at once. Neither path fuses a multiply into an add, so the results are the same to the
+    /// bit.
+    ///
+    /// # Safety
+    /// The processor has AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx512f")]
+    unsafe fn columns_avx512(&self, columns: &mut [&mut [f64]]) {
+        self.columns_in_groups::<true>(columns);
+    }
+
+    /// Groups of 24, 16 and 8 columns where the vectors are wide, then of eight and four, then one by one.
+    #[inline(always)]
+    fn columns_in_groups<const WIDE: bool>(&self, columns: &mut [&mut [f64]]) {
         let (mut whole, rest): (Vec<&mut &mut [f64]>, Vec<&mut &mut [f64]>) = columns
             .iter_mut()
             .partition(|c| c.len() >= 4 && super::gaps::next_missing(c, 0) == c.len());
@@ -136,6 +227,16 @@ impl LowPass {
             let n = whole[i].len();
             let same = whole[i..].iter().take_while(|c| c.len() == n).count();
             let mut k = i;
+            if WIDE {
+                while k + 24 <= i + same {
+                    self.apply_lanes::<24>(&mut whole[k..k + 24]);
+                    k += 24;
+                }
+                if k + 16 <= i + same {
+                    self.apply_lanes::<16>(&mut whole[k..k + 16]);
+                    k += 16;
+                }
+            }
             while k + 8 <= i + same {
                 self.apply_lanes::<8>(&mut whole[k..k + 8]);
                 k += 8;
@@ -152,12 +253,21 @@ impl LowPass {
     }
 
     /// [`LowPass::apply_run`] on `N` whole columns of one length.
+    #[inline(always)]
     fn apply_lanes<const N: usize>(&self, columns: &mut [&mut &mut [f64]]) {
         let n = columns[0].len();
         let pad = self.pad.min(n - 1);
-        // Each column copied into its lane in one pass down the column, then the ends reflected from the
-        // copy, so that no sample is fetched through a column's bounds check more than once.
-        let mut buf: Vec<[f64; N]> = vec![[0.0; N]; n + 2 * pad];
+        // The buffer is kept between calls: zeroing a fresh one for every group cost more than the copy into
+        // it. Whatever an earlier call left is overwritten below before it is read. It is taken out of the
+        // thread's slot rather than lent to a closure, so that the work below is compiled for the caller's
+        // vector width.
+        let mut scratch = SCRATCH.take();
+        if scratch.len() < (n + 2 * pad) * N {
+            scratch.resize((n + 2 * pad) * N, 0.0);
+        }
+        let (buf, _) = scratch[..(n + 2 * pad) * N].as_chunks_mut::<N>();
+        // Each column copied into its lane in one pass down the column, then the ends reflected from the copy,
+        // so that no sample is fetched through a column's bounds check more than once.
         for (l, column) in columns.iter().enumerate() {
             for (b, v) in buf[pad..pad + n].iter_mut().zip(column.iter()) {
                 b[l] = *v;
@@ -171,17 +281,18 @@ impl LowPass {
             buf[pad + n - 1 + k] = std::array::from_fn(|l| 2.0 * last[l] - after[l]);
         }
         for s in &self.sections {
-            s.run_lanes(&mut buf, false);
+            s.run_lanes(buf, false);
         }
         // The backward pass walks the buffer from its end instead of reversing it twice.
         for s in &self.sections {
-            s.run_lanes(&mut buf, true);
+            s.run_lanes(buf, true);
         }
         for (l, column) in columns.iter_mut().enumerate() {
             for (v, b) in column.iter_mut().zip(&buf[pad..pad + n]) {
                 *v = b[l];
             }
         }
+        SCRATCH.set(scratch);
     }
 
     fn apply_run(&self, x: &mut [f64]) {
@@ -230,8 +341,9 @@ mod tests {
                 .map(|i| (i as f64 * 0.07 + phase).sin() + 0.1 * (i as f64 * 1.3 + phase).cos())
                 .collect()
         };
-        // Thirteen of one length: a group of eight, one of four and one alone.
-        let mut columns: Vec<Vec<f64>> = (0..13).map(|k| signal(k as f64, 300)).collect();
+        // 53 of one length: groups of 24, 16 and 8 where the vectors are wide, then of four, then one alone
+        // (where they are not: six of eight, one of four, one alone).
+        let mut columns: Vec<Vec<f64>> = (0..53).map(|k| signal(k as f64, 300)).collect();
         columns.push(signal(9.0, 120));
         columns.push(signal(10.0, 120));
         let mut gap = signal(11.0, 300);
@@ -244,20 +356,22 @@ mod tests {
             for c in &mut alone {
                 filter.apply(c);
             }
-            let mut together = columns.clone();
-            let mut views: Vec<&mut [f64]> =
-                together.iter_mut().map(|c| c.as_mut_slice()).collect();
-            filter.apply_columns(&mut views);
-            for (a, t) in alone.iter().zip(&together) {
-                assert_eq!(a.len(), t.len());
-                for (x, y) in a.iter().zip(t) {
-                    assert!(
-                        x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
-                        "{x} vs {y}"
-                    );
+            for lanes in Lanes::available() {
+                let mut together = columns.clone();
+                let mut views: Vec<&mut [f64]> =
+                    together.iter_mut().map(|c| c.as_mut_slice()).collect();
+                filter.apply_columns_with(lanes, &mut views);
+                for (a, t) in alone.iter().zip(&together) {
+                    assert_eq!(a.len(), t.len());
+                    for (x, y) in a.iter().zip(t) {
+                        assert!(
+                            x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                            "{lanes:?}: {x} vs {y}"
+                        );
+                    }
                 }
+                assert_ne!(together[0], columns[0], "the columns were filtered");
             }
-            assert_ne!(together[0], columns[0], "the columns were filtered");
         }
     }
 
