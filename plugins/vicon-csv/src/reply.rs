@@ -112,32 +112,39 @@ pub(crate) fn build(
     let mut described = Vec::with_capacity(sections.len());
     for section in sections {
         let stems = stems(&section, subject, &mut warnings);
-        let kind = kind(section.kind);
-        let labels: Vec<Value> = section
-            .labels
-            .iter()
-            .zip(&stems)
-            .map(|(l, stem)| {
-                let components: Vec<&str> = l.components.iter().map(|c| c.name.as_str()).collect();
-                json!({
-                    "label": l.name,
-                    "kind": kind,
-                    "units": l.file_units(),
-                    "gaps": l.gaps(),
-                    "components": components,
-                    "column": stem.as_ref().map(|s| column_stem(&section, s)),
-                })
-            })
-            .collect();
-        described.push(json!({
+        let mut description = json!({
             "name": section.name,
             "rate_hz": section.rate_hz,
             "frames": section.rows(),
             "first_frame": section.first_frame(),
             "empty_cells": section.empty_cells,
             "line": section.line,
-            "labels": labels,
-        }));
+        });
+        // Each label's description (its gaps counted over every sample) is for `armbench inspect` alone: a
+        // trial's host reads the rate and the columns, and describing some forty labels, only for the host to
+        // parse and drop them, was about a twentieth of a trial's instructions.
+        if inspect {
+            let kind = kind(section.kind);
+            let labels: Vec<Value> = section
+                .labels
+                .iter()
+                .zip(&stems)
+                .map(|(l, stem)| {
+                    let components: Vec<&str> =
+                        l.components.iter().map(|c| c.name.as_str()).collect();
+                    json!({
+                        "label": l.name,
+                        "kind": kind,
+                        "units": l.file_units(),
+                        "gaps": l.gaps(),
+                        "components": components,
+                        "column": stem.as_ref().map(|s| column_stem(&section, s)),
+                    })
+                })
+                .collect();
+            description["labels"] = Value::Array(labels);
+        }
+        described.push(description);
         if inspect {
             continue;
         }

@@ -79,9 +79,11 @@ pub mod source_meta {
     pub const FIRST_FRAME: &str = "first_frame";
     /// Every trajectory label as written in the file, prefix included.
     pub const LABELS: &str = "labels";
-    /// One object per section: `name`, `rate_hz`, `frames` (rows), `first_frame`, `empty_cells`, and `labels`:
-    /// `[{label, kind, units, gaps}]`, `kind` one of `marker`, `model_output`, `device`, `other`; `gaps` the
-    /// samples missing (a sample is missing when any of its components is empty).
+    /// One object per section: `name`, `rate_hz`, `frames` (rows), `first_frame`, `empty_cells`, and, when the
+    /// request asks to `inspect`, `labels`: `[{label, kind, units, gaps}]`, `kind` one of `marker`,
+    /// `model_output`, `device`, `other`; `gaps` the samples missing (a sample is missing when any of its
+    /// components is empty). A capture's reply may leave `labels` out: the host reads them only to show what a
+    /// file holds, and counting every label's gaps in every trial costs a pass over all its samples.
     pub const SECTIONS: &str = "sections";
     /// Things the reader tolerated (a malformed parameter skipped, a header count overridden), as sentences.
     pub const WARNINGS: &str = "warnings";

@@ -76,6 +76,10 @@ fn tennis_reply_follows_source_meta() {
             ("Trajectories".to_string(), 200.0, 627, 636),
         ]
     );
+    // A capture describes its sections without their labels; inspecting the file describes those too.
+    assert!(sections.iter().all(|s| s.get("labels").is_none()));
+    let described = capture(json!({}), TENNIS, true).expect("inspect");
+    let sections = described.meta["sections"].as_array().expect("sections");
     let trajectories = &sections[2]["labels"];
     assert_eq!(trajectories.as_array().expect("labels").len(), 37);
     let com = &trajectories[35];
@@ -135,8 +139,15 @@ fn several_subjects_keep_their_prefixes_unless_one_is_chosen() {
     assert!(one.get("gauche_ext.x").is_none());
     // The meta still describes the whole file; labels of other subjects have no columns.
     assert_eq!(one.meta["labels"].as_array().expect("labels").len(), 51);
-    assert_eq!(one.meta["sections"][0]["labels"][0]["column"], json!(null));
-    assert_eq!(one.meta["sections"][0]["labels"][8]["column"], "ASISr");
+    let described = capture(json!({"subject": "Daphnee"}), PYOMECA, true).expect("inspect");
+    assert_eq!(
+        described.meta["sections"][0]["labels"][0]["column"],
+        json!(null)
+    );
+    assert_eq!(
+        described.meta["sections"][0]["labels"][8]["column"],
+        "ASISr"
+    );
 
     let e = capture(json!({"subject": "Nobody"}), PYOMECA, false).expect_err("no such subject");
     assert!(
