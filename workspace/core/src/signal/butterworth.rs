@@ -266,12 +266,12 @@ impl LowPass {
             scratch.resize((n + 2 * pad) * N, 0.0);
         }
         let (buf, _) = scratch[..(n + 2 * pad) * N].as_chunks_mut::<N>();
-        // Each column copied into its lane in one pass down the column, then the ends reflected from the copy,
-        // so that no sample is fetched through a column's bounds check more than once.
-        for (l, column) in columns.iter().enumerate() {
-            for (b, v) in buf[pad..pad + n].iter_mut().zip(column.iter()) {
-                b[l] = *v;
-            }
+        // Each column copied into its lane, a row of the buffer at a time, then the ends reflected from the
+        // copy. Row by row was faster than column by column (in the stage bench, 52-55 against 74-78 µs for
+        // 24 columns with AVX-512), which passed over every row of the buffer once for each column.
+        let lanes: [&[f64]; N] = std::array::from_fn(|l| &columns[l][..n]);
+        for (i, row) in buf[pad..pad + n].iter_mut().enumerate() {
+            *row = std::array::from_fn(|l| lanes[l][i]);
         }
         // Odd reflection about each end, as `apply_run` does it.
         let (first, last) = (buf[pad], buf[pad + n - 1]);
@@ -287,9 +287,13 @@ impl LowPass {
         for s in &self.sections {
             s.run_lanes(buf, true);
         }
-        for (l, column) in columns.iter_mut().enumerate() {
-            for (v, b) in column.iter_mut().zip(&buf[pad..pad + n]) {
-                *v = b[l];
+        let mut lanes: [&mut [f64]; N] = {
+            let mut each = columns.iter_mut();
+            std::array::from_fn(|_| each.next().map_or(&mut [][..], |c| &mut c[..n]))
+        };
+        for (i, row) in buf[pad..pad + n].iter().enumerate() {
+            for (lane, v) in lanes.iter_mut().zip(row) {
+                lane[i] = *v;
             }
         }
         SCRATCH.set(scratch);
