@@ -220,11 +220,7 @@ fn check_columns(
                 format!("column `{name}` has {} rows, expected {rows}", values.len()),
             ));
         }
-        if let Some(i) = values
-            .iter()
-            .zip(allowed_nan)
-            .position(|(v, ok)| !v.is_finite() && !ok)
-        {
+        if let Some(i) = first_unexpected_gap(values, allowed_nan) {
             return Err(output(
                 trial,
                 plugin,
@@ -236,6 +232,28 @@ fn check_columns(
         }
     }
     Ok(())
+}
+
+/// The first row where `values` is not finite and `allowed_nan` does not allow it. Nearly always none, so the
+/// rows are tested a block at a time (a test without an early exit, which the compiler does several lanes at
+/// once), and only a failing block row by row.
+fn first_unexpected_gap(values: &[f64], allowed_nan: &[bool]) -> Option<usize> {
+    const BLOCK: usize = 32;
+    values
+        .chunks(BLOCK)
+        .zip(allowed_nan.chunks(BLOCK))
+        .enumerate()
+        .find(|(_, (v, ok))| {
+            !v.iter()
+                .zip(ok.iter())
+                .fold(true, |fine, (v, ok)| fine & (v.is_finite() | ok))
+        })
+        .and_then(|(b, (v, ok))| {
+            v.iter()
+                .zip(ok)
+                .position(|(v, ok)| !v.is_finite() && !ok)
+                .map(|i| b * BLOCK + i)
+        })
 }
 
 fn max_abs_signed(values: impl Iterator<Item = f64>) -> f64 {
@@ -772,4 +790,34 @@ fn kinematic_table(k: &[Vec<f64>; 6]) -> Table {
         t.push(*name, values.clone());
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_unexpected_gap;
+
+    /// The block-wise search finds what a search row by row finds, in every block and at its edges.
+    #[test]
+    fn the_first_gap_where_none_is_allowed_is_found_in_any_block() {
+        let n = 100;
+        let allowed: Vec<bool> = (0..n).map(|i| i % 7 == 3).collect();
+        assert_eq!(first_unexpected_gap(&vec![1.0; n], &allowed), None);
+        for at in [0, 1, 31, 32, 33, 63, 64, 70, 95, 99] {
+            let mut values = vec![1.0; n];
+            // Gaps where they are allowed are passed over; the one that is not is found.
+            for (v, ok) in values.iter_mut().zip(&allowed) {
+                if *ok {
+                    *v = f64::NAN;
+                }
+            }
+            let expected = (!allowed[at]).then_some(at);
+            values[at] = if at % 2 == 0 { f64::NAN } else { f64::INFINITY };
+            assert_eq!(first_unexpected_gap(&values, &allowed), expected, "{at}");
+            // A later gap does not hide an earlier one.
+            if expected.is_some() && at + 1 < n {
+                values[n - 1] = f64::NAN;
+                assert_eq!(first_unexpected_gap(&values, &allowed), expected, "{at}");
+            }
+        }
+    }
 }
