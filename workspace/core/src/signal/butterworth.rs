@@ -226,30 +226,34 @@ impl LowPass {
         while i < whole.len() {
             let n = whole[i].len();
             let same = whole[i..].iter().take_while(|c| c.len() == n).count();
+            let end = i + same;
             let mut k = i;
             if WIDE {
-                while k + 24 <= i + same {
-                    self.apply_lanes::<24>(&mut whole[k..k + 24]);
-                    k += 24;
-                }
-                if k + 16 <= i + same {
-                    self.apply_lanes::<16>(&mut whole[k..k + 16]);
-                    k += 16;
-                }
+                k = self.groups_of::<24>(&mut whole, k, end);
+                k = self.groups_of::<16>(&mut whole, k, end);
             }
-            while k + 8 <= i + same {
-                self.apply_lanes::<8>(&mut whole[k..k + 8]);
-                k += 8;
-            }
-            if k + 4 <= i + same {
-                self.apply_lanes::<4>(&mut whole[k..k + 4]);
-                k += 4;
-            }
-            for c in &mut whole[k..i + same] {
+            k = self.groups_of::<8>(&mut whole, k, end);
+            k = self.groups_of::<4>(&mut whole, k, end);
+            for c in &mut whole[k..end] {
                 self.apply_run(c);
             }
             i += same;
         }
+    }
+
+    /// Groups of `N` of `columns[k..end]` through [`LowPass::apply_lanes`] while `N` are left; where it stopped.
+    #[inline(always)]
+    fn groups_of<const N: usize>(
+        &self,
+        columns: &mut [&mut &mut [f64]],
+        mut k: usize,
+        end: usize,
+    ) -> usize {
+        while k + N <= end {
+            self.apply_lanes::<N>(&mut columns[k..k + N]);
+            k += N;
+        }
+        k
     }
 
     /// [`LowPass::apply_run`] on `N` whole columns of one length.
