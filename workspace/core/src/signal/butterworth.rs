@@ -212,7 +212,7 @@ impl LowPass {
         self.columns_in_groups::<true>(columns);
     }
 
-    /// Groups of 24, 16 and 8 columns where the vectors are wide, then of eight and four, then one by one.
+    /// Groups of 24 and 16 columns where the vectors are that wide, then of eight and four, then one by one.
     #[inline(always)]
     fn columns_in_groups<const WIDE: bool>(&self, columns: &mut [&mut [f64]]) {
         let (mut whole, rest): (Vec<&mut &mut [f64]>, Vec<&mut &mut [f64]>) = columns
