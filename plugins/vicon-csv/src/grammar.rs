@@ -284,7 +284,7 @@ pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), 
     let decimal_comma = delimiter == Delimiter::Semicolon;
     let d = delimiter.as_char() as u8;
     let expected: Vec<&str> = line.split(delimiter.as_char()).collect();
-    let padded = format!("{line}7777777777777777");
+    let padded = format!("{line}{}", "7".repeat(crate::wide::SLACK));
     // Digits before the line too, which must not be read as the first cell's.
     let framed = format!("{}{padded}", "8".repeat(crate::wide::FRONT));
     if crate::wide::available() {

@@ -11,8 +11,8 @@
 
 use crate::grammar::Decimal;
 
-/// Bytes that may be read past a line's end by [`cell_ends`].
-pub(crate) const SLACK: usize = 16;
+/// Bytes that may be read past a line's end by [`cell_ends`]: 32, as it reads 32 at a time with AVX2.
+pub(crate) const SLACK: usize = 32;
 
 /// Bytes that must be readable before a line's first byte, for [`plain_run`].
 pub(crate) const FRONT: usize = 16;
@@ -44,9 +44,13 @@ pub(crate) fn cell_ends(
     }
     #[cfg(target_arch = "x86_64")]
     {
-        // SAFETY: SSE4.1 is present (checked above) and SSE2 is part of x86-64; the loads stay inside
-        // `padded`, which holds 16 bytes past `len`.
-        Some(unsafe { x86::cell_ends(padded, len, delimiter, ends) })
+        // SAFETY: SSE4.1 is present (checked above), SSE2 is part of x86-64, and AVX2 is used only where
+        // present; the loads stay inside `padded`, which holds `SLACK` (32) bytes past `len`.
+        Some(if std::arch::is_x86_feature_detected!("avx2") {
+            unsafe { x86::cell_ends_avx2(padded, len, delimiter, ends) }
+        } else {
+            unsafe { x86::cell_ends(padded, len, delimiter, ends) }
+        })
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -179,20 +183,64 @@ mod x86 {
         delimiter: u8,
         ends: &mut Vec<usize>,
     ) -> bool {
+        let spread = _mm_set1_epi8(delimiter as i8);
+        // SAFETY: the caller's contract; `find_ends` loads only at offsets below `len`.
+        unsafe {
+            find_ends::<16>(len, ends, |at| {
+                let chunk = _mm_loadu_si128(padded.as_ptr().add(at).cast());
+                let hits = _mm_movemask_epi8(_mm_cmpeq_epi8(chunk, spread)) as u32;
+                (u64::from(hits), u64::from(_mm_movemask_epi8(chunk) as u32))
+            })
+        }
+    }
+
+    /// [`cell_ends`] 32 bytes at a time.
+    ///
+    /// # Safety
+    /// AVX2; `padded` holds at least 32 bytes past `len`.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn cell_ends_avx2(
+        padded: &[u8],
+        len: usize,
+        delimiter: u8,
+        ends: &mut Vec<usize>,
+    ) -> bool {
+        let spread = _mm256_set1_epi8(delimiter as i8);
+        // SAFETY: as in `cell_ends`, with 32 bytes.
+        unsafe {
+            find_ends::<32>(len, ends, |at| {
+                let chunk = _mm256_loadu_si256(padded.as_ptr().add(at).cast());
+                let hits = _mm256_movemask_epi8(_mm256_cmpeq_epi8(chunk, spread)) as u32;
+                (
+                    u64::from(hits),
+                    u64::from(_mm256_movemask_epi8(chunk) as u32),
+                )
+            })
+        }
+    }
+
+    /// The loop of both: `masks(at)` gives, for the `W` bytes from `at`, which are the delimiter and which have
+    /// their top bit set; every delimiter below `len` goes into `ends`, then `len`. Whether all `len` bytes are
+    /// ASCII.
+    ///
+    /// # Safety
+    /// `masks` may be called at every multiple of `W` below `len`.
+    #[inline(always)]
+    unsafe fn find_ends<const W: usize>(
+        len: usize,
+        ends: &mut Vec<usize>,
+        mut masks: impl FnMut(usize) -> (u64, u64),
+    ) -> bool {
         ends.clear();
         // Room for a delimiter in every byte, so that the loop below needs no check per delimiter.
         ends.reserve(len + 1);
         let out = ends.as_mut_ptr();
         let mut found = 0;
-        let spread = _mm_set1_epi8(delimiter as i8);
-        let mut high = 0u32;
+        let mut high = 0u64;
         let mut at = 0;
         while at < len {
-            // SAFETY: `at < len` and `padded` holds 16 bytes past `len`.
-            let chunk = unsafe { _mm_loadu_si128(padded.as_ptr().add(at).cast()) };
-            let mut hits = _mm_movemask_epi8(_mm_cmpeq_epi8(chunk, spread)) as u32;
-            let mut top = _mm_movemask_epi8(chunk) as u32;
-            if len - at < 16 {
+            let (mut hits, mut top) = masks(at);
+            if len - at < W {
                 let inside = (1 << (len - at)) - 1;
                 hits &= inside;
                 top &= inside;
@@ -204,7 +252,7 @@ mod x86 {
                 found += 1;
                 hits &= hits - 1;
             }
-            at += 16;
+            at += W;
         }
         // SAFETY: as above; the `found` places before it are written.
         unsafe {
@@ -473,17 +521,38 @@ mod tests {
             "12345678901234567,1,,,,,,,,,,,,,,,,,2",
             "1,2,3,4,5,6,7,8,9,10,11,12,13,é",
             "0123456789abcdeé",
+            // Delimiters either side of the 32-byte chunks' edges, and a byte that is not ASCII past them.
+            "0123456789012345678901234567890,,234567890123456789012345678901,,é,",
         ] {
             // Delimiters and bytes that are not ASCII after the line must not count.
             for after in [b',', 0xC3] {
                 let mut padded = line.as_bytes().to_vec();
-                padded.extend_from_slice(&[after; 20]);
-                let mut ends = Vec::new();
-                let ascii = cell_ends(&padded, line.len(), b',', &mut ends).expect("available");
+                padded.extend_from_slice(&[after; SLACK + 4]);
                 let mut expected: Vec<usize> = line.match_indices(',').map(|(i, _)| i).collect();
                 expected.push(line.len());
-                assert_eq!(ends, expected, "{line:?}");
-                assert_eq!(ascii, line.is_ascii(), "{line:?}");
+                let mut ends = Vec::new();
+                let ascii = cell_ends(&padded, line.len(), b',', &mut ends).expect("available");
+                assert_eq!(
+                    (ends, ascii),
+                    (expected.clone(), line.is_ascii()),
+                    "{line:?}"
+                );
+                // Both widths, whichever `cell_ends` chose.
+                let mut ends = Vec::new();
+                // SAFETY: SSE2 is part of x86-64; `padded` holds `SLACK` bytes past the line.
+                let ascii = unsafe { x86::cell_ends(&padded, line.len(), b',', &mut ends) };
+                assert_eq!(
+                    (ends, ascii),
+                    (expected.clone(), line.is_ascii()),
+                    "{line:?}"
+                );
+                if std::arch::is_x86_feature_detected!("avx2") {
+                    let mut ends = Vec::new();
+                    // SAFETY: AVX2 is present; as above.
+                    let ascii =
+                        unsafe { x86::cell_ends_avx2(&padded, line.len(), b',', &mut ends) };
+                    assert_eq!((ends, ascii), (expected, line.is_ascii()), "{line:?}");
+                }
             }
         }
     }
