@@ -142,6 +142,22 @@ fn a_missing_protocol_file_is_named() {
 }
 
 #[test]
+fn a_closed_standard_error_keeps_the_exit_code_of_the_error() {
+    // `armbench check bad.yaml 2>&1 | head -1`: the reader has gone before the diagnostic is written.
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let bin = armbench_e2e::build_dir().join(format!("armbench{}", std::env::consts::EXE_SUFFIX));
+    let status = std::process::Command::new(bin)
+        .args(["check", "protocols/no-such-study.yaml"])
+        .current_dir(armbench_e2e::root())
+        .stdout(std::process::Stdio::null())
+        .stderr(writer)
+        .status()
+        .expect("armbench runs");
+    assert_eq!(status.code(), Some(2), "a panic exits 101");
+}
+
+#[test]
 fn the_committed_schema_is_the_one_the_types_generate() {
     let o = armbench(&["schema"]);
     assert!(o.status.success());

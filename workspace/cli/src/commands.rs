@@ -264,10 +264,10 @@ pub fn plugins(plugin_dirs: &[PathBuf], verbose: bool) -> Result<(), ExitCode> {
         );
     }
     for e in &registry.broken {
-        eprintln!("refused: {e}");
+        errln!("refused: {e}");
     }
     if registry.plugins.is_empty() {
-        eprintln!(
+        errln!(
             "no plugins found; searched {}",
             registry
                 .searched

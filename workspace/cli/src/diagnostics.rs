@@ -34,9 +34,9 @@ fn show(file: &Path, text: &str, p: &Problem) {
                 span: Some((offset.min(text.len()), len).into()),
                 label: "here".into(),
             });
-            eprintln!("{report:?}");
+            errln!("{report:?}");
         }
-        _ => eprintln!("error: {headline}"),
+        _ => errln!("error: {headline}"),
     }
 }
 
@@ -45,7 +45,7 @@ pub fn protocol(e: &ProtocolError) {
         show(&e.file, &e.text, p);
     }
     let n = e.problems.len();
-    eprintln!(
+    errln!(
         "{}: {n} problem{} found; nothing was run",
         e.file.display(),
         if n == 1 { "" } else { "s" }
@@ -69,5 +69,5 @@ pub fn at_field(file: &Path, text: &str, field: &str, message: &str) {
 }
 
 pub fn plain(message: impl std::fmt::Display) {
-    eprintln!("error: {message}");
+    errln!("error: {message}");
 }

@@ -1,5 +1,20 @@
 //! The `armbench` command line: the imperative shell around the core. Only this crate prints.
 
+/// Standard error that a closed pipe (`armbench run bad.yaml 2>&1 | head`) cannot turn into a panic. A failed write is
+/// dropped: there is nowhere left to report it, and the exit code must still say why the command stopped.
+mod stderr {
+    use std::io::Write;
+
+    pub fn write(args: std::fmt::Arguments) {
+        let mut err = std::io::stderr().lock();
+        let _ = err.write_fmt(args).and_then(|()| err.flush());
+    }
+}
+
+macro_rules! errln {
+    ($($arg:tt)*) => { $crate::stderr::write(format_args!("{}\n", format_args!($($arg)*))) };
+}
+
 /// Standard output that a closed pipe (`armbench plugins | head`) ends quietly instead of with a panic.
 mod stdout {
     use std::io::Write;
@@ -10,7 +25,7 @@ mod stdout {
             if e.kind() == std::io::ErrorKind::BrokenPipe {
                 std::process::exit(0);
             }
-            eprintln!("error: cannot write to standard output: {e}");
+            errln!("error: cannot write to standard output: {e}");
             std::process::exit(1);
         }
     }

@@ -132,7 +132,7 @@ fn take_lock(state: &Path, job: Job) -> Result<Lock, ExitCode> {
     if let Some(stale) = taken.stale
         && !matches!(job, Job::Shard(_))
     {
-        eprintln!("note: cleared a stale lock left by a run that is no longer running ({stale})");
+        errln!("note: cleared a stale lock left by a run that is no longer running ({stale})");
     }
     Ok(taken.lock)
 }
@@ -278,7 +278,7 @@ impl Context<'_> {
             .mark("trials, with the samples and curves tables written as they came");
         let computed = self.started.elapsed();
         if let Some((n, first)) = &gathered.cache_errors {
-            eprintln!(
+            errln!(
                 "warning: {n} results could not be kept in the cache, so they will be computed again: {first}"
             );
         }
@@ -460,7 +460,7 @@ impl Context<'_> {
             .mark("hash the outputs, write the manifest, swap the folder in");
         for o in &outcomes {
             for w in &o.warnings {
-                eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
+                errln!("warning: trial {}: {w}", study.trials[o.trial].id);
             }
         }
         let shown = if study.report_pdf {
@@ -652,7 +652,7 @@ impl Gathered {
             // Nothing else will read them, so their warnings are told now.
             for o in &batch {
                 for w in &o.warnings {
-                    eprintln!("warning: trial {}: {w}", study.trials[o.trial].id);
+                    errln!("warning: trial {}: {w}", study.trials[o.trial].id);
                 }
             }
         }

@@ -35,10 +35,10 @@ impl Timings {
         }
         let state = self.state.lock().unwrap_or_else(|e| e.into_inner());
         let total: Duration = state.1.iter().map(|(_, d)| *d).sum();
-        eprintln!("timings (wall, ms):");
+        errln!("timings (wall, ms):");
         for (stage, took) in &state.1 {
-            eprintln!("  {:>8.1}  {stage}", took.as_secs_f64() * 1e3);
+            errln!("  {:>8.1}  {stage}", took.as_secs_f64() * 1e3);
         }
-        eprintln!("  {:>8.1}  total", total.as_secs_f64() * 1e3);
+        errln!("  {:>8.1}  total", total.as_secs_f64() * 1e3);
     }
 }

@@ -28,7 +28,7 @@ pub fn verify(out: &Path) -> Result<(), ExitCode> {
     }
     let bad: Vec<_> = checks.iter().filter(|c| c.state != State::Same).collect();
     if manifest.host != armbench_core::fingerprint::host_id() {
-        eprintln!(
+        errln!(
             "note: the outputs were made by {}; this is {}",
             manifest.host,
             armbench_core::fingerprint::host_id()
