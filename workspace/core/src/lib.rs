@@ -10,6 +10,7 @@ pub mod design;
 pub mod fingerprint;
 pub mod hash_memo;
 pub mod hashed_file;
+pub mod id_index;
 pub mod incremental;
 pub mod inspect;
 pub mod lock;

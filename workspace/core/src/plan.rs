@@ -4,6 +4,7 @@ use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
 use crate::fingerprint::{Sha256, sha256_bytes};
+use crate::id_index::IdIndex;
 use armbench_plugin_api::{SegmentParams, SubjectParams};
 use serde_json::Value;
 
@@ -745,32 +746,24 @@ pub fn resolve_with(
         match trial_table::read(&table_path) {
             Err(message) => c.fail("source.trials_table", message),
             Ok(rows) => {
+                let subject_ids = IdIndex::new(subjects.iter().map(|s| s.params.id.as_str()));
+                let exercise_ids = IdIndex::new(exercises.iter().map(|e| e.id.as_str()));
+                let device_ids = IdIndex::new(devices.iter().map(|d| d.id.as_str()));
+                let mut listed: HashSet<String> = HashSet::with_capacity(rows.len());
                 for row in rows {
                     let place = format!("{}:{}", table_path.display(), row.line);
-                    let find = |what: &str, value: &str, ids: Vec<&str>| {
-                        ids.iter().position(|i| *i == value).ok_or_else(|| {
+                    let find = |what: &str, value: &str, ids: &IdIndex| {
+                        ids.position(value).ok_or_else(|| {
                             format!(
                                 "{place}: {what} `{value}` is not in the protocol; expected one of {}",
-                                ids.join(", ")
+                                ids.names()
                             )
                         })
                     };
                     let found = (
-                        find(
-                            "subject",
-                            &row.subject,
-                            subjects.iter().map(|s| s.params.id.as_str()).collect(),
-                        ),
-                        find(
-                            "exercise",
-                            &row.exercise,
-                            exercises.iter().map(|e| e.id.as_str()).collect(),
-                        ),
-                        find(
-                            "device",
-                            &row.device,
-                            devices.iter().map(|d| d.id.as_str()).collect(),
-                        ),
+                        find("subject", &row.subject, &subject_ids),
+                        find("exercise", &row.exercise, &exercise_ids),
+                        find("device", &row.device, &device_ids),
                     );
                     let (si, ei, di) = match found {
                         (Ok(si), Ok(ei), Ok(di)) => (si, ei, di),
@@ -811,7 +804,7 @@ pub fn resolve_with(
                     if let Some(session) = &row.session {
                         id = format!("{id}/{session}");
                     }
-                    if trials.iter().any(|t| t.id == id) {
+                    if !listed.insert(id.clone()) {
                         c.fail(
                             "source.trials_table",
                             format!(
