@@ -203,6 +203,23 @@ fn sessions_of_a_trials_table_are_part_of_every_key() {
         "{}",
         stderr(&o)
     );
+
+    std::fs::write(
+        dir.path().join("sessions.csv"),
+        "file,subject,exercise,device,load_kg\n\
+         data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0\n\
+         data/pyomeca-upper-limb-markers.csv,daphne,arm-elevation,free-weight,0\n",
+    )
+    .expect("table");
+    let o = run(&protocol, &dir.path().join("out3"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains(
+            "sessions.csv:3: subject `daphne` is not in the protocol; expected one of daphnee"
+        ),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
