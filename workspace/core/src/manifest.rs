@@ -142,7 +142,7 @@ pub fn list_outputs_known(dir: &Path, known: &Digests) -> std::io::Result<Vec<Fi
                 continue;
             }
             let on_disk = std::fs::metadata(&path)?.len();
-            let (sha256, size) = match known.get(&path) {
+            let (sha256, size) = match known.get(&path).transpose()? {
                 Some((sha256, size)) if size == on_disk => (sha256, size),
                 _ => sha256_file(&path)?,
             };
