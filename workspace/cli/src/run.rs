@@ -250,35 +250,29 @@ impl Context<'_> {
                 &on_done,
             )
         };
-        // Each batch's rows are written on a thread of their own while the workers go on to the next batches, and
-        // the last batch's beside the report. The workers never wait for the writing: when they waited at each
-        // batch's end for the one before it to be written, one core idled for tens of milliseconds a batch, about
-        // a tenth of the run. A batch is a few hundred trials; memory holds at most three batches of full results
-        // (being written, waiting, being computed) and, beyond them, only what the summary and report need.
-        let export = args.export.contains(&Export::Opensim);
-        let absorbed = std::thread::scope(|scope| {
-            let (handed, received) = std::sync::mpsc::sync_channel::<(Vec<Done>, bool)>(1);
-            let (gathered, sink, staged) = (&mut gathered, &mut sink, &staged);
-            let writer = scope.spawn(move || -> Result<(), ExitCode> {
-                for (done, last) in received {
-                    gathered.absorb(study, done, last, sink.as_mut(), staged.as_ref(), export)?;
-                }
-                Ok(())
-            });
-            let mut batches = indices.chunks(BATCH).peekable();
-            while let Some(batch) = batches.next() {
-                let done = compute(batch);
-                // The writer has stopped on an error, which its result carries.
-                if handed.send((done, batches.peek().is_none())).is_err() {
-                    break;
-                }
-            }
-            drop(handed);
-            writer
-                .join()
-                .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
-        });
-        absorbed?;
+        // Each batch's rows are written while the next batch computes, and the last batch's beside the report; a
+        // batch is a few hundred trials, so memory holds two batches of full results and, beyond them, only what
+        // the summary and report need.
+        let mut batches = indices.chunks(BATCH);
+        let mut pending = batches.next().map(compute);
+        while let Some(done) = pending.take() {
+            let next = batches.next();
+            let (absorbed, computed) = rayon::join(
+                || {
+                    gathered.absorb(
+                        study,
+                        done,
+                        next.is_none(),
+                        sink.as_mut(),
+                        staged.as_ref(),
+                        args.export.contains(&Export::Opensim),
+                    )
+                },
+                || next.map(compute),
+            );
+            absorbed?;
+            pending = computed;
+        }
         bar.finish();
         self.timings
             .mark("trials, with the samples and curves tables written as they came");

@@ -182,10 +182,8 @@ impl<'a> Sink<'a> {
             self.write(earlier)?;
         }
         let (dir, digests) = (&self.dir, &self.digests);
-        // One encoding after the other: a batch is written on a thread outside the workers, and each encoding
-        // spreads over polars' own threads.
         if let Some(df) = &rows.samples {
-            Writers::write(&mut self.samples, dir, "samples", df, digests, false)?;
+            Writers::write(&mut self.samples, dir, "samples", df, digests, true)?;
         }
         Writers::write(
             &mut self.curves_out,
@@ -193,7 +191,7 @@ impl<'a> Sink<'a> {
             "curves",
             &rows.curves,
             digests,
-            false,
+            true,
         )
     }
 
