@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 
 use armbench_core::cache::{self, Cache};
 use armbench_core::fingerprint::{self, sha256_bytes};
-use armbench_core::incremental::{self, Done, Keyed, Mode, Origin, Prints};
+use armbench_core::incremental::{self, Done, Keyed, Mode, Origin, Prints, Runner};
+use armbench_core::instance_pool::InstancePool;
 use armbench_core::lock::Lock;
 use armbench_core::manifest::{self, InputEntry, Manifest, TrialCounts};
 use armbench_core::output::{self, Staged};
@@ -239,17 +240,15 @@ impl Context<'_> {
         let mut gathered = Gathered::default();
         let bar = progress::bar(indices.len(), args.quiet);
         let on_done = || bar.inc();
-        let compute = |batch: &[usize]| {
-            incremental::run(
-                study,
-                self.plugins,
-                self.cache,
-                &keys,
-                batch,
-                mode,
-                &on_done,
-            )
+        let runner = Runner {
+            study,
+            plugins: self.plugins,
+            cache: self.cache,
+            keys: &keys,
+            mode,
+            instances: InstancePool::default(),
         };
+        let compute = |batch: &[usize]| runner.run(batch, &on_done);
         // Each batch's rows are written while the next batch computes, and the last batch's beside the report; a
         // batch is a few hundred trials, so memory holds two batches of full results and, beyond them, only what
         // the summary and report need.

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use crate::cache::{Cache, TrialRecord};
 use crate::fingerprint::{self, PluginPrint, TrialKey};
 use crate::hash_memo::HashMemo;
+use crate::instance_pool::InstancePool;
 use crate::plan::Study;
 use crate::study::StudyPlugins;
 use crate::trial::{self, RunOptions, TrialError, TrialOutcome, TrialPlugins};
@@ -140,24 +141,40 @@ pub struct Mode {
     pub options: RunOptions,
 }
 
-/// Runs the trials `indices` of `study`; the results come back in the order of `indices`.
-pub fn run(
-    study: &Study,
-    plugins: &StudyPlugins,
-    cache: &Cache,
-    keys: &[Result<Keyed, TrialError>],
-    indices: &[usize],
-    mode: Mode,
-    on_done: &(dyn Fn() + Sync),
-) -> Vec<Done> {
-    indices
-        .par_iter()
-        .map_init(trial::Instances::default, |instances, &index| {
-            let done = one(study, plugins, cache, keys, index, mode, instances);
-            on_done();
-            done
-        })
-        .collect()
+/// What a run's batches share: the study, its plugins and cache, every trial's key, and the plugin instances.
+pub struct Runner<'a, 'p> {
+    pub study: &'a Study,
+    pub plugins: &'a StudyPlugins<'p>,
+    pub cache: &'a Cache,
+    pub keys: &'a [Result<Keyed, TrialError>],
+    pub mode: Mode,
+    /// Kept across the batches, so that a run makes its instances about once per worker.
+    pub instances: InstancePool<'p>,
+}
+
+impl Runner<'_, '_> {
+    /// Runs the trials `indices`; the results come back in the order of `indices`.
+    pub fn run(&self, indices: &[usize], on_done: &(dyn Fn() + Sync)) -> Vec<Done> {
+        let Runner {
+            study,
+            plugins,
+            cache,
+            keys,
+            mode,
+            ..
+        } = *self;
+        indices
+            .par_iter()
+            .map_init(
+                || self.instances.lend(),
+                |loan, &index| {
+                    let done = one(study, plugins, cache, keys, index, mode, loan);
+                    on_done();
+                    done
+                },
+            )
+            .collect()
+    }
 }
 
 fn one<'p>(

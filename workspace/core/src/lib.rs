@@ -13,6 +13,7 @@ pub mod hashed_file;
 pub mod id_index;
 pub mod incremental;
 pub mod inspect;
+pub mod instance_pool;
 pub mod lock;
 pub mod manifest;
 pub mod nexus_csv;

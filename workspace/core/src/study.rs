@@ -4,6 +4,7 @@ use armbench_plugin_api::PluginKind;
 use armbench_plugin_api::host::LoadedPlugin;
 use rayon::prelude::*;
 
+use crate::instance_pool::InstancePool;
 use crate::plan::Study;
 use crate::plugins::Registry;
 use crate::trial::{self, RunOptions, TrialError, TrialOutcome, TrialPlugins};
@@ -98,19 +99,23 @@ pub fn run(
     options: RunOptions,
     on_done: &(dyn Fn(&str) + Sync),
 ) -> Vec<Result<TrialOutcome, TrialError>> {
+    let instances = InstancePool::default();
     study
         .trials
         .par_iter()
         .enumerate()
-        .map_init(trial::Instances::default, |instances, (index, t)| {
-            let p = TrialPlugins {
-                source: plugins.source,
-                exercise: plugins.exercises[t.exercise],
-                model: plugins.models[t.device],
-            };
-            let outcome = trial::run(study, index, &p, options, instances);
-            on_done(&t.id);
-            outcome
-        })
+        .map_init(
+            || instances.lend(),
+            |instances, (index, t)| {
+                let p = TrialPlugins {
+                    source: plugins.source,
+                    exercise: plugins.exercises[t.exercise],
+                    model: plugins.models[t.device],
+                };
+                let outcome = trial::run(study, index, &p, options, instances);
+                on_done(&t.id);
+                outcome
+            },
+        )
         .collect()
 }
