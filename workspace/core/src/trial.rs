@@ -11,9 +11,10 @@ use crate::signal::butterworth::LowPass;
 use crate::signal::gaps::{self, GapReport};
 use crate::signal::{derivative, normalise, residual};
 
-/// Exercise and model instances kept across the trials one worker runs. An instance's calls are independent
-/// (plugins/README.md, "Lifecycle"), and making one parses its configuration, which for a device with
-/// per-subject settings grows with the cohort: made once per trial, that cost grew with the square of the study.
+/// Exercise and model instances, used by one job at a time and kept across its trials; a run lends them to its
+/// jobs from an [`crate::instance_pool::InstancePool`]. An instance's calls are independent (plugins/README.md,
+/// "Lifecycle"), and making one parses its configuration, which for a device with per-subject settings grows with
+/// the cohort: made once per trial, that cost grew with the square of the study.
 #[derive(Default)]
 pub struct Instances<'p> {
     exercises: Vec<(usize, Instance<'p>)>,
