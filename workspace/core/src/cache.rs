@@ -6,7 +6,8 @@
 //! from a processed one and says what changed. Every file is written whole and renamed into place, so a run
 //! killed at any moment leaves each entry either complete or absent, and a shard on another node can write its
 //! trials beside the others without coordination. An entry that already holds the same bytes is left alone, and
-//! one that changes is removed before the new one is renamed in ([`crate::output::write_atomic_if_changed`]).
+//! one that changes is moved into `retired/` before the new one is renamed in, and removed when the run prunes
+//! the cache ([`crate::output::write_atomic_if_changed`] says why).
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -14,7 +15,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::fingerprint::{TrialKey, sha256_bytes};
-use crate::output::write_atomic_if_changed;
+use crate::output::{clear_retired, write_atomic_if_changed};
 use crate::trial::TrialOutcome;
 
 /// The first bytes of a result file; a file that does not start so, or is shorter than it says, is not used.
@@ -37,6 +38,8 @@ pub struct TrialRecord {
 pub struct Cache {
     results: PathBuf,
     trials: PathBuf,
+    /// Entries replaced during a run, until it prunes the cache.
+    retired: PathBuf,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -59,8 +62,9 @@ impl Cache {
         let cache = Cache {
             results: state.join("results"),
             trials: state.join("trials"),
+            retired: state.join("retired"),
         };
-        for dir in [&cache.results, &cache.trials] {
+        for dir in [&cache.results, &cache.trials, &cache.retired] {
             std::fs::create_dir_all(dir).map_err(failed(dir))?;
         }
         Ok(cache)
@@ -71,6 +75,7 @@ impl Cache {
         let cache = Cache {
             results: state.join("results"),
             trials: state.join("trials"),
+            retired: state.join("retired"),
         };
         (cache.results.is_dir() && cache.trials.is_dir()).then_some(cache)
     }
@@ -114,7 +119,7 @@ impl Cache {
         bytes.extend_from_slice(MAGIC);
         bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
         bytes.extend_from_slice(&payload);
-        write_atomic_if_changed(&path, &bytes)
+        write_atomic_if_changed(&path, &bytes, &self.retired)
             .map(drop)
             .map_err(failed(&path))
     }
@@ -125,7 +130,7 @@ impl Cache {
             path: path.clone(),
             message: e.to_string(),
         })?;
-        write_atomic_if_changed(&path, &text)
+        write_atomic_if_changed(&path, &text, &self.retired)
             .map(drop)
             .map_err(failed(&path))
     }
@@ -138,8 +143,10 @@ impl Cache {
             .filter(|r| r.trial == trial)
     }
 
-    /// Removes every stored result whose key is not in `keep`; returns how many went.
+    /// Removes every stored result whose key is not in `keep`, and the entries replaced during the run; returns
+    /// how many results went.
     pub fn prune(&self, keep: &HashSet<&str>) -> usize {
+        clear_retired(&self.retired);
         let Ok(entries) = std::fs::read_dir(&self.results) else {
             return 0;
         };
@@ -244,10 +251,24 @@ mod tests {
             error: None,
         };
         cache.record(&record).expect("record");
-        assert_eq!(cache.last("male/curl/dumbbell/1kg"), Some(record));
+        assert_eq!(cache.last("male/curl/dumbbell/1kg"), Some(record.clone()));
         assert_eq!(cache.last("male/curl/dumbbell/3kg"), None);
+        // Computed again with another key: the old record waits in `retired/` until the run prunes.
+        let again = TrialRecord {
+            key: k2.clone(),
+            ..record
+        };
+        cache.record(&again).expect("record");
+        assert_eq!(cache.last("male/curl/dumbbell/1kg"), Some(again));
+        let retired = || {
+            std::fs::read_dir(dir.path().join("retired"))
+                .expect("list")
+                .count()
+        };
+        assert_eq!(retired(), 1);
         assert_eq!(cache.prune(&HashSet::from([k1.key.as_str()])), 1);
         assert!(cache.has(&k1) && !cache.has(&k2));
+        assert_eq!(retired(), 0);
     }
 
     #[test]

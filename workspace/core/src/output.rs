@@ -41,20 +41,25 @@ pub fn inside(dir: &Path, rel: &Path) -> Result<PathBuf, OutputError> {
     Ok(dir.join(rel))
 }
 
+/// A name no other file written by this process or another at the same moment has: the process id and a count.
+fn unique_suffix() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    format!(
+        "{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder, renamed over `path`: a reader, or a
 /// later run after a crash, sees the old file or the new one, never a part.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::sync::atomic::{AtomicU64, Ordering};
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let temporary = path.with_file_name(format!(
-        ".{name}.tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
+    let temporary = path.with_file_name(format!(".{name}.tmp-{}", unique_suffix()));
     let written =
         std::fs::write(&temporary, bytes).and_then(|()| std::fs::rename(&temporary, path));
     if written.is_err() {
@@ -64,11 +69,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
 }
 
 /// [`write_atomic`] for a file that may be absent for a moment, such as a cache entry: unless `path` already
-/// holds exactly `bytes` (then it is left alone), the old file is removed and the new one renamed into a free
-/// name. Says whether it wrote. Renaming over an existing file makes ext4 flush the new one to disk at once (its
-/// `auto_da_alloc`), which cost more than the trial it stored; a reader between the two steps finds no file,
-/// which for a cache is a miss.
-pub fn write_atomic_if_changed(path: &Path, bytes: &[u8]) -> std::io::Result<bool> {
+/// holds exactly `bytes` (then it is left alone), the old file is moved into the folder `retired` (on the same
+/// file system) and the new one renamed into the free name. Says whether it wrote. A reader between the two
+/// steps finds no file, which for a cache is a miss.
+///
+/// Why not simply over the old file: renaming over an existing file makes ext4 flush the new one to disk at
+/// once (its `auto_da_alloc`), which cost more than the trial it stored. Why not remove the old file first:
+/// ext4 will not give a new file an inode freed in the last few seconds, and scans past each such inode, so
+/// removing thousands of entries while creating thousands made every creation slower than the last (a tenth of
+/// a run that rewrote every entry, as after a change to a validity rule). The retired files are removed
+/// together when the run is done ([`clear_retired`]).
+pub fn write_atomic_if_changed(path: &Path, bytes: &[u8], retired: &Path) -> std::io::Result<bool> {
     let old = std::fs::metadata(path).ok();
     if old.as_ref().is_some_and(|m| m.len() == bytes.len() as u64)
         && std::fs::read(path).is_ok_and(|old| old == bytes)
@@ -76,12 +87,31 @@ pub fn write_atomic_if_changed(path: &Path, bytes: &[u8]) -> std::io::Result<boo
         return Ok(false);
     }
     if old.is_some() {
-        match std::fs::remove_file(path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
-            _ => {}
+        match std::fs::rename(path, retired.join(unique_suffix())) {
+            Ok(()) => {}
+            // The old file went meanwhile, or the folder for retired files is missing: then it is removed.
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                match std::fs::remove_file(path) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+                    _ => {}
+                }
+            }
+            Err(e) => return Err(e),
         }
     }
     write_atomic(path, bytes).map(|()| true)
+}
+
+/// Removes the files [`write_atomic_if_changed`] moved into `retired`; returns how many went. A file another
+/// process retires meanwhile is left for the next time.
+pub fn clear_retired(retired: &Path) -> usize {
+    let Ok(entries) = std::fs::read_dir(retired) else {
+        return 0;
+    };
+    entries
+        .flatten()
+        .filter(|e| std::fs::remove_file(e.path()).is_ok())
+        .count()
 }
 
 /// Swaps two paths in one step where the system can (Linux `renameat2(RENAME_EXCHANGE)`); `Ok(false)` when
@@ -299,16 +329,35 @@ mod tests {
     }
 
     #[test]
-    fn the_same_bytes_are_not_written_again() {
+    fn the_same_bytes_are_not_written_again_and_replaced_ones_are_retired_until_cleared() {
         let root = tempfile::tempdir().expect("tempdir");
-        let path = root.path().join("entry.bin");
-        assert!(write_atomic_if_changed(&path, b"one").expect("write"));
-        assert!(!write_atomic_if_changed(&path, b"one").expect("write"));
+        let (entries, retired) = (root.path().join("entries"), root.path().join("retired"));
+        for dir in [&entries, &retired] {
+            std::fs::create_dir(dir).expect("folder");
+        }
+        let path = entries.join("entry.bin");
+        let count = |dir: &Path| std::fs::read_dir(dir).expect("list").count();
+        assert!(write_atomic_if_changed(&path, b"one", &retired).expect("write"));
+        assert!(!write_atomic_if_changed(&path, b"one", &retired).expect("write"));
+        assert_eq!(count(&retired), 0, "nothing replaced yet");
         // Same length, other bytes; then another length.
-        assert!(write_atomic_if_changed(&path, b"two").expect("write"));
+        assert!(write_atomic_if_changed(&path, b"two", &retired).expect("write"));
         assert_eq!(std::fs::read(&path).expect("read"), b"two");
-        assert!(write_atomic_if_changed(&path, b"three").expect("write"));
+        assert!(write_atomic_if_changed(&path, b"three", &retired).expect("write"));
         assert_eq!(std::fs::read(&path).expect("read"), b"three");
-        assert_eq!(std::fs::read_dir(root.path()).expect("list").count(), 1);
+        assert_eq!(count(&entries), 1, "the entry alone, no temporary");
+        let mut old: Vec<Vec<u8>> = std::fs::read_dir(&retired)
+            .expect("list")
+            .map(|e| std::fs::read(e.expect("entry").path()).expect("read"))
+            .collect();
+        old.sort();
+        assert_eq!(old, [b"one".to_vec(), b"two".to_vec()]);
+        assert_eq!(clear_retired(&retired), 2);
+        assert_eq!(count(&retired), 0);
+        // Without the folder for retired files, the old file is removed instead.
+        std::fs::remove_dir(&retired).expect("remove the folder");
+        assert!(write_atomic_if_changed(&path, b"four", &retired).expect("write"));
+        assert_eq!(std::fs::read(&path).expect("read"), b"four");
+        assert_eq!(count(&entries), 1);
     }
 }
