@@ -146,7 +146,13 @@ impl Cache {
     /// Removes every stored result whose key is not in `keep`, and the entries replaced during the run; returns
     /// how many results went.
     pub fn prune(&self, keep: &HashSet<&str>) -> usize {
-        clear_retired(&self.retired);
+        // Two folders, two locks: removing from each on a worker of its own overlaps the two.
+        let (_, removed) =
+            rayon::join(|| clear_retired(&self.retired), || self.prune_results(keep));
+        removed
+    }
+
+    fn prune_results(&self, keep: &HashSet<&str>) -> usize {
         let Ok(entries) = std::fs::read_dir(&self.results) else {
             return 0;
         };
