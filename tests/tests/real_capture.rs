@@ -187,38 +187,30 @@ fn sessions_of_a_trials_table_are_part_of_every_key() {
     let reps = read(&out, "reps");
     assert_eq!(reps.height(), 2);
 
-    std::fs::write(
-        dir.path().join("sessions.csv"),
-        "file,subject,exercise,device,load_kg\n\
-         data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0\n\
-         data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0\n",
-    )
-    .expect("table");
-    let o = run(&protocol, &dir.path().join("out2"));
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains(
-            "sessions.csv:3: trial `daphnee/arm-elevation/free-weight/0kg` is listed twice"
-        ),
-        "{}",
-        stderr(&o)
+    // A table the protocol refuses: exit 2, and the message names the row.
+    let refused = |second_row: &str, out: &str, expected: &str| {
+        std::fs::write(
+            dir.path().join("sessions.csv"),
+            format!(
+                "file,subject,exercise,device,load_kg\n\
+                 data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0\n\
+                 {second_row}\n"
+            ),
+        )
+        .expect("table");
+        let o = run(&protocol, &dir.path().join(out));
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains(expected), "{}", stderr(&o));
+    };
+    refused(
+        "data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0",
+        "out2",
+        "sessions.csv:3: trial `daphnee/arm-elevation/free-weight/0kg` is listed twice",
     );
-
-    std::fs::write(
-        dir.path().join("sessions.csv"),
-        "file,subject,exercise,device,load_kg\n\
-         data/pyomeca-upper-limb-markers.csv,daphnee,arm-elevation,free-weight,0\n\
-         data/pyomeca-upper-limb-markers.csv,daphne,arm-elevation,free-weight,0\n",
-    )
-    .expect("table");
-    let o = run(&protocol, &dir.path().join("out3"));
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains(
-            "sessions.csv:3: subject `daphne` is not in the protocol; expected one of daphnee"
-        ),
-        "{}",
-        stderr(&o)
+    refused(
+        "data/pyomeca-upper-limb-markers.csv,daphne,arm-elevation,free-weight,0",
+        "out3",
+        "sessions.csv:3: subject `daphne` is not in the protocol; expected one of daphnee",
     );
 }
 
