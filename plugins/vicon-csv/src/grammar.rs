@@ -323,6 +323,15 @@ pub(crate) fn plain_path_agrees(line: &str, delimiter: Delimiter) -> Result<(), 
         }
         start += cell.len() + 1;
     }
+    // The runs over the row, in one unit and in two, one of them no power of ten in the last case.
+    for exponents in [
+        &[Some(0)][..],
+        &[Some(3)],
+        &[Some(3), Some(1)],
+        &[Some(3), None],
+    ] {
+        crate::wide::tests::runs_agree(line, d, exponents)?;
+    }
     Ok(())
 }
 

@@ -26,6 +26,8 @@ pub(crate) struct Header {
     /// Each divisor as a power of ten, when it is one (every length unit is): a plain decimal is then divided
     /// once, and becomes the double nearest to its value in metres.
     pub divisor_exponents: Vec<Option<usize>>,
+    /// The exponent every column shares, when they all share one (a trajectory section in one unit).
+    pub uniform_exponent: Option<usize>,
     pub warnings: Vec<String>,
 }
 
@@ -263,15 +265,20 @@ pub(crate) fn parse(rows: &Rows) -> Result<Header, (usize, Problem)> {
         }
     }
 
-    let divisor_exponents = divisors
+    let divisor_exponents: Vec<Option<usize>> = divisors
         .iter()
         .map(|d| POW10.iter().take(4).position(|p| p == d))
         .collect();
+    let uniform_exponent = match divisor_exponents.split_first() {
+        Some((&first, rest)) if rest.iter().all(|&e| e == first) => first,
+        _ => None,
+    };
     Ok(Header {
         width,
         groups,
         divisors,
         divisor_exponents,
+        uniform_exponent,
         warnings,
     })
 }

@@ -577,6 +577,7 @@ fn row(
     let line = &padded[..len];
     let scale = wide::Scale {
         exponents: &header.divisor_exponents,
+        uniform: header.uniform_exponent,
         divisors: &header.divisors,
     };
     // Reads plain decimals from a column on, for as long as there are; where the next column starts.
