@@ -1,6 +1,7 @@
 //! Data rows read sixteen bytes at a time with the x86-64 vector instructions (SSE4.1), where the processor
 //! has them: every delimiter of a row found first, then each cell's digits turned into an integer in a few
-//! vector steps, without a loop over its bytes ([`x86`]); with AVX2, two cells at a time ([`pairs`]).
+//! vector steps, without a loop over its bytes ([`x86`]); with AVX2, two cells at a time ([`pairs`]), and
+//! with AVX-512 four ([`quads`]).
 //! Reading numbers was most of the time spent on a file.
 //!
 //! A cell is loaded as the sixteen bytes that end where it ends, so that its last digit is always in the last
@@ -130,7 +131,9 @@ pub(crate) fn plain_run(
         // SAFETY: SSE4.1 is present, AVX2 where it is used, and the slices are as long as both need
         // (checked above).
         unsafe {
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if quads::available() {
+                quads::plain_run_avx512(row, (from, to), scale, values)
+            } else if std::arch::is_x86_feature_detected!("avx2") {
                 pairs::plain_run_avx2(row, (from, to), scale, values)
             } else {
                 x86::plain_run(row, (from, to), scale, values)
@@ -146,6 +149,8 @@ pub(crate) fn plain_run(
 
 #[cfg(target_arch = "x86_64")]
 mod pairs;
+#[cfg(target_arch = "x86_64")]
+mod quads;
 #[cfg(test)]
 pub(crate) mod tests;
 #[cfg(target_arch = "x86_64")]

@@ -56,7 +56,7 @@ pub(super) unsafe fn plain_run_avx2(
 /// `scale.exponents` holds more than `column - 1` entries.
 #[target_feature(enable = "avx2")]
 #[inline]
-unsafe fn pair(row: &Row, column: usize, scale: &Scale) -> Option<(f64, f64)> {
+pub(super) unsafe fn pair(row: &Row, column: usize, scale: &Scale) -> Option<(f64, f64)> {
     let base = row.buffer.as_ptr();
     let span = row.buffer.len() - row.at;
     // SAFETY: `1 <= column - 1` and `column + 1 < ends.len()`.

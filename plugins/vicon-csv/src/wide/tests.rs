@@ -80,6 +80,16 @@ pub(crate) fn runs_agree(
                 "{line:?}: two at a time stops at {paired_stop} with {pairs:?}, one at a time at {stop} with {single:?}"
             ));
         }
+        if quads::available() {
+            let mut fours = vec![Vec::new(); to - 2];
+            // SAFETY: AVX-512 F, BW, DQ and VL and POPCNT are present; as above.
+            let four_stop = unsafe { quads::plain_run_avx512(&row, (2, to), &scale, &mut fours) };
+            if (four_stop, bits(&fours)) != (stop, bits(&single)) {
+                return Err(format!(
+                    "{line:?}: four at a time stops at {four_stop} with {fours:?}, one at a time at {stop} with {single:?}"
+                ));
+            }
+        }
     }
     Ok(())
 }
@@ -295,6 +305,63 @@ fn a_run_stops_at_the_first_cell_it_cannot_read_and_at_bounds_that_make_no_sense
         ends: &ends,
     };
     assert_eq!(plain_run(&row, (2, 6), &scale, &mut values), 2);
+}
+
+#[test]
+fn every_width_stops_at_the_same_cell_when_the_bounds_make_no_sense() {
+    if !available() {
+        return;
+    }
+    let line = b"1,0,1.5,2.5,3.5,4.5,5.5,6.5";
+    let mut buffer = vec![b'9'; FRONT];
+    buffer.extend_from_slice(line);
+    buffer.extend_from_slice(&[b'7'; SLACK]);
+    let mut ends = Vec::new();
+    cell_ends(&buffer[FRONT..], line.len(), b',', &mut ends).expect("available");
+    let exponents = [Some(0); 6];
+    let divisors = [1.0; 6];
+    let scale = Scale {
+        exponents: &exponents,
+        uniform: Some(0),
+        divisors: &divisors,
+    };
+    // One end at a time past the buffer, before the one ahead of it, or wrapped round.
+    for at in 2..ends.len() {
+        for bad in [usize::MAX, 900, 0, ends[at - 1]] {
+            let mut hostile = ends.clone();
+            hostile[at] = bad;
+            let row = Row {
+                buffer: &buffer,
+                at: FRONT,
+                ends: &hostile,
+            };
+            let run = |width: usize| {
+                let mut values = vec![Vec::new(); 6];
+                // SAFETY: each width runs only where the processor has it (checked below); the slices
+                // are as long as the run.
+                let stop = unsafe {
+                    match width {
+                        1 => x86::plain_run(&row, (2, 8), &scale, &mut values),
+                        2 => pairs::plain_run_avx2(&row, (2, 8), &scale, &mut values),
+                        _ => quads::plain_run_avx512(&row, (2, 8), &scale, &mut values),
+                    }
+                };
+                (stop, values)
+            };
+            let single = run(1);
+            assert!(single.0 <= at, "{hostile:?}: {single:?}");
+            assert_eq!(
+                single.1[..single.0 - 2].iter().map(Vec::len).sum::<usize>(),
+                single.0 - 2
+            );
+            if std::arch::is_x86_feature_detected!("avx2") {
+                assert_eq!(run(2), single, "{hostile:?}");
+            }
+            if quads::available() {
+                assert_eq!(run(4), single, "{hostile:?}");
+            }
+        }
+    }
 }
 
 #[test]
