@@ -106,6 +106,50 @@ thread_local! {
 }
 
 /// Per-pass Butterworth low-pass as biquad sections (and a first-order one for odd orders).
+/// `rows[i][l] = lanes[l][i]`, four rows by four lanes at a time: each tile is four loads of four samples and
+/// four stores of four lanes, which the compiler turns into shuffles. Row by row, with one sample from each
+/// column, it made AVX-512 scatters of the rows, which the AMD processors run one element at a time: the
+/// copy took three quarters of the filter there.
+#[inline(always)]
+fn into_lanes<const N: usize>(lanes: &[&[f64]; N], rows: &mut [[f64; N]]) {
+    const { assert!(N.is_multiple_of(4), "groups of four lanes") };
+    let whole = rows.len() / 4 * 4;
+    for (t, tile) in rows[..whole].chunks_exact_mut(4).enumerate() {
+        let i = 4 * t;
+        for l in (0..N).step_by(4) {
+            let c: [[f64; 4]; 4] =
+                std::array::from_fn(|k| std::array::from_fn(|r| lanes[l + k][i + r]));
+            for (r, row) in tile.iter_mut().enumerate() {
+                row[l..l + 4].copy_from_slice(&[c[0][r], c[1][r], c[2][r], c[3][r]]);
+            }
+        }
+    }
+    for (i, row) in rows.iter_mut().enumerate().skip(whole) {
+        *row = std::array::from_fn(|l| lanes[l][i]);
+    }
+}
+
+/// `lanes[l][i] = rows[i][l]`, tiled as [`into_lanes`] is.
+#[inline(always)]
+fn out_of_lanes<const N: usize>(rows: &[[f64; N]], lanes: &mut [&mut [f64]; N]) {
+    const { assert!(N.is_multiple_of(4), "groups of four lanes") };
+    let whole = rows.len() / 4 * 4;
+    for (t, tile) in rows[..whole].chunks_exact(4).enumerate() {
+        let i = 4 * t;
+        for l in (0..N).step_by(4) {
+            let r: [[f64; 4]; 4] = std::array::from_fn(|k| std::array::from_fn(|j| tile[k][l + j]));
+            for k in 0..4 {
+                lanes[l + k][i..i + 4].copy_from_slice(&[r[0][k], r[1][k], r[2][k], r[3][k]]);
+            }
+        }
+    }
+    for (i, row) in rows.iter().enumerate().skip(whole) {
+        for (lane, v) in lanes.iter_mut().zip(row) {
+            lane[i] = *v;
+        }
+    }
+}
+
 fn design(per_pass_order: u32, cutoff_hz: f64, rate_hz: f64) -> Vec<Section> {
     let k = (PI * cutoff_hz / rate_hz).tan();
     let n = per_pass_order;
@@ -270,13 +314,9 @@ impl LowPass {
             scratch.resize((n + 2 * pad) * N, 0.0);
         }
         let (buf, _) = scratch[..(n + 2 * pad) * N].as_chunks_mut::<N>();
-        // Each column copied into its lane, a row of the buffer at a time, then the ends reflected from the
-        // copy. Row by row was faster than column by column (in the stage bench, 52-55 against 74-78 µs for
-        // 24 columns with AVX-512), which passed over every row of the buffer once for each column.
+        // Each column copied into its lane, then the ends reflected from the copy.
         let lanes: [&[f64]; N] = std::array::from_fn(|l| &columns[l][..n]);
-        for (i, row) in buf[pad..pad + n].iter_mut().enumerate() {
-            *row = std::array::from_fn(|l| lanes[l][i]);
-        }
+        into_lanes(&lanes, &mut buf[pad..pad + n]);
         // Odd reflection about each end, as `apply_run` does it.
         let (first, last) = (buf[pad], buf[pad + n - 1]);
         for k in 1..=pad {
@@ -295,11 +335,7 @@ impl LowPass {
             let mut each = columns.iter_mut();
             std::array::from_fn(|_| each.next().map_or(&mut [][..], |c| &mut c[..n]))
         };
-        for (i, row) in buf[pad..pad + n].iter().enumerate() {
-            for (lane, v) in lanes.iter_mut().zip(row) {
-                lane[i] = *v;
-            }
-        }
+        out_of_lanes(&buf[pad..pad + n], &mut lanes);
         SCRATCH.set(scratch);
     }
 
@@ -351,10 +387,10 @@ mod tests {
         };
         // 53 of one length: groups of 24, 16 and 8 where the vectors are wide, then of four, then one alone
         // (where they are not: six of eight, one of four, one alone).
-        let mut columns: Vec<Vec<f64>> = (0..53).map(|k| signal(k as f64, 300)).collect();
-        columns.push(signal(9.0, 120));
-        columns.push(signal(10.0, 120));
-        let mut gap = signal(11.0, 300);
+        let mut columns: Vec<Vec<f64>> = (0..53).map(|k| signal(k as f64, 302)).collect();
+        columns.push(signal(9.0, 121));
+        columns.push(signal(10.0, 121));
+        let mut gap = signal(11.0, 302);
         gap[100..105].fill(f64::NAN);
         columns.push(gap);
         columns.push(vec![1.0, 2.0, 3.0]);
