@@ -767,13 +767,17 @@ fn labels_in(captured: &Table) -> String {
 /// Whether each of `frames` frames lacks a finite value in any of `columns`. Column by column, so that each
 /// pass is a straight run over one column's memory rather than a reach into every column at each frame.
 fn frames_missing<'a>(columns: impl Iterator<Item = &'a [f64]>, frames: usize) -> Vec<bool> {
-    let mut missing = vec![false; frames];
+    // A sample is not finite when its exponent bits are all set. Tested on the upper 32 bits and gathered
+    // in bytes, the loop runs several samples an instruction even without SSE4.1's 64-bit compare; with
+    // `is_finite` into `bool`s it ran one sample at a time, 2 % of a trial's instructions.
+    let mut missing = vec![0u8; frames];
     for values in columns {
         for (m, v) in missing.iter_mut().zip(values) {
-            *m |= !v.is_finite();
+            let high = (v.to_bits() >> 32) as u32;
+            *m |= u8::from(high & 0x7FF0_0000 == 0x7FF0_0000);
         }
     }
-    missing
+    missing.into_iter().map(|m| m != 0).collect()
 }
 
 /// θ and its first two derivatives for both coordinates.
@@ -795,7 +799,41 @@ fn kinematic_table(k: &[Vec<f64>; 6]) -> Table {
 
 #[cfg(test)]
 mod tests {
-    use super::first_unexpected_gap;
+    use super::{first_unexpected_gap, frames_missing};
+
+    /// A frame is missing where any column is NaN or infinite there, and only there.
+    #[test]
+    fn frames_are_missing_where_a_column_is_not_finite() {
+        let odd = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE / 2.0,
+            f64::MAX,
+            f64::MIN,
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::from_bits(0x7FF0_0000_0000_0001),
+            f64::from_bits(0x7FEF_FFFF_FFFF_FFFF),
+            1.5,
+        ];
+        let other: Vec<f64> = (0..odd.len())
+            .map(|i| if i == 0 { f64::NAN } else { 2.0 })
+            .collect();
+        let missing = frames_missing([&odd[..], &other[..]].into_iter(), odd.len());
+        let expected: Vec<bool> = odd
+            .iter()
+            .zip(&other)
+            .map(|(a, b)| !a.is_finite() || !b.is_finite())
+            .collect();
+        assert_eq!(missing, expected);
+        assert_eq!(
+            missing.iter().filter(|&&m| m).count(),
+            6,
+            "frame 0 and the five that are not finite"
+        );
+    }
 
     /// The block-wise search finds what a search row by row finds, in every block and at its edges.
     #[test]

@@ -106,14 +106,15 @@ thread_local! {
 }
 
 /// Per-pass Butterworth low-pass as biquad sections (and a first-order one for odd orders).
-/// `rows[i][l] = lanes[l][i]`, four rows by four lanes at a time: each tile is four loads of four samples and
-/// four stores of four lanes, which the compiler turns into shuffles. Row by row, with one sample from each
-/// column, it made AVX-512 scatters of the rows, which the AMD processors run one element at a time: the
-/// copy took three quarters of the filter there.
+/// `rows[i][l] = lanes[l][i]`. With AVX-512 (`WIDE`), four rows by four lanes at a time: row by row, with
+/// one sample from each column, the compiler made AVX-512 scatters of the rows, which the AMD processors run
+/// one element at a time, and the copy took three quarters of the filter there. Without it, row by row was
+/// the faster (in the stage bench, 52-55 against 74-78 µs column by column for 24 columns, and fewer
+/// instructions than the tiles with AVX2).
 #[inline(always)]
-fn into_lanes<const N: usize>(lanes: &[&[f64]; N], rows: &mut [[f64; N]]) {
+fn into_lanes<const N: usize, const WIDE: bool>(lanes: &[&[f64]; N], rows: &mut [[f64; N]]) {
     const { assert!(N.is_multiple_of(4), "groups of four lanes") };
-    let whole = rows.len() / 4 * 4;
+    let whole = if WIDE { rows.len() / 4 * 4 } else { 0 };
     for (t, tile) in rows[..whole].chunks_exact_mut(4).enumerate() {
         let i = 4 * t;
         for l in (0..N).step_by(4) {
@@ -129,11 +130,11 @@ fn into_lanes<const N: usize>(lanes: &[&[f64]; N], rows: &mut [[f64; N]]) {
     }
 }
 
-/// `lanes[l][i] = rows[i][l]`, tiled as [`into_lanes`] is.
+/// `lanes[l][i] = rows[i][l]`, tiled with AVX-512 as [`into_lanes`] is.
 #[inline(always)]
-fn out_of_lanes<const N: usize>(rows: &[[f64; N]], lanes: &mut [&mut [f64]; N]) {
+fn out_of_lanes<const N: usize, const WIDE: bool>(rows: &[[f64; N]], lanes: &mut [&mut [f64]; N]) {
     const { assert!(N.is_multiple_of(4), "groups of four lanes") };
-    let whole = rows.len() / 4 * 4;
+    let whole = if WIDE { rows.len() / 4 * 4 } else { 0 };
     for (t, tile) in rows[..whole].chunks_exact(4).enumerate() {
         let i = 4 * t;
         for l in (0..N).step_by(4) {
@@ -273,11 +274,11 @@ impl LowPass {
             let end = i + same;
             let mut k = i;
             if WIDE {
-                k = self.groups_of::<24>(&mut whole, k, end);
-                k = self.groups_of::<16>(&mut whole, k, end);
+                k = self.groups_of::<24, WIDE>(&mut whole, k, end);
+                k = self.groups_of::<16, WIDE>(&mut whole, k, end);
             }
-            k = self.groups_of::<8>(&mut whole, k, end);
-            k = self.groups_of::<4>(&mut whole, k, end);
+            k = self.groups_of::<8, WIDE>(&mut whole, k, end);
+            k = self.groups_of::<4, WIDE>(&mut whole, k, end);
             for c in &mut whole[k..end] {
                 self.apply_run(c);
             }
@@ -287,14 +288,14 @@ impl LowPass {
 
     /// Groups of `N` of `columns[k..end]` through [`LowPass::apply_lanes`] while `N` are left; where it stopped.
     #[inline(always)]
-    fn groups_of<const N: usize>(
+    fn groups_of<const N: usize, const WIDE: bool>(
         &self,
         columns: &mut [&mut &mut [f64]],
         mut k: usize,
         end: usize,
     ) -> usize {
         while k + N <= end {
-            self.apply_lanes::<N>(&mut columns[k..k + N]);
+            self.apply_lanes::<N, WIDE>(&mut columns[k..k + N]);
             k += N;
         }
         k
@@ -302,7 +303,7 @@ impl LowPass {
 
     /// [`LowPass::apply_run`] on `N` whole columns of one length.
     #[inline(always)]
-    fn apply_lanes<const N: usize>(&self, columns: &mut [&mut &mut [f64]]) {
+    fn apply_lanes<const N: usize, const WIDE: bool>(&self, columns: &mut [&mut &mut [f64]]) {
         let n = columns[0].len();
         let pad = self.pad.min(n - 1);
         // The buffer is kept between calls: zeroing a fresh one for every group cost more than the copy into
@@ -316,7 +317,7 @@ impl LowPass {
         let (buf, _) = scratch[..(n + 2 * pad) * N].as_chunks_mut::<N>();
         // Each column copied into its lane, then the ends reflected from the copy.
         let lanes: [&[f64]; N] = std::array::from_fn(|l| &columns[l][..n]);
-        into_lanes(&lanes, &mut buf[pad..pad + n]);
+        into_lanes::<N, WIDE>(&lanes, &mut buf[pad..pad + n]);
         // Odd reflection about each end, as `apply_run` does it.
         let (first, last) = (buf[pad], buf[pad + n - 1]);
         for k in 1..=pad {
@@ -335,7 +336,7 @@ impl LowPass {
             let mut each = columns.iter_mut();
             std::array::from_fn(|_| each.next().map_or(&mut [][..], |c| &mut c[..n]))
         };
-        out_of_lanes(&buf[pad..pad + n], &mut lanes);
+        out_of_lanes::<N, WIDE>(&buf[pad..pad + n], &mut lanes);
         SCRATCH.set(scratch);
     }
 
