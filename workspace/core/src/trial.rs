@@ -772,6 +772,13 @@ fn frames_missing<'a>(columns: impl Iterator<Item = &'a [f64]>, frames: usize) -
     // `is_finite` into `bool`s it ran one sample at a time, 2 % of a trial's instructions.
     let mut missing = vec![0u8; frames];
     for values in columns {
+        // Nearly every column is whole: one read-only pass, 32 samples a block, finds that.
+        if values
+            .chunks(32)
+            .all(|block| block.iter().fold(true, |all, v| all & v.is_finite()))
+        {
+            continue;
+        }
         for (m, v) in missing.iter_mut().zip(values) {
             let high = (v.to_bits() >> 32) as u32;
             *m |= u8::from(high & 0x7FF0_0000 == 0x7FF0_0000);
@@ -832,6 +839,16 @@ mod tests {
             missing.iter().filter(|&&m| m).count(),
             6,
             "frame 0 and the five that are not finite"
+        );
+        // Past the first block of 32, in a column beside a whole one.
+        let whole = vec![1.0; 100];
+        let mut late = vec![1.0; 100];
+        late[70] = f64::INFINITY;
+        let missing = frames_missing([&whole[..], &late[..]].into_iter(), 100);
+        assert_eq!(
+            (0..100).filter(|&i| missing[i]).collect::<Vec<_>>(),
+            vec![70],
+            "only the frame where the second column is infinite"
         );
     }
 
