@@ -24,7 +24,15 @@ pub fn host_id() -> String {
 }
 
 pub fn hex(digest: impl AsRef<[u8]>) -> String {
-    digest.as_ref().iter().map(|b| format!("{b:02x}")).collect()
+    // Every trial's key is three digests; a `format!` per byte was most of writing them out.
+    const DIGITS: &[u8; 16] = b"0123456789abcdef";
+    let bytes = digest.as_ref();
+    let mut out = String::with_capacity(2 * bytes.len());
+    for &b in bytes {
+        out.push(char::from(DIGITS[usize::from(b >> 4)]));
+        out.push(char::from(DIGITS[usize::from(b & 0x0F)]));
+    }
+    out
 }
 
 /// SHA-256, computed by ring. Its assembly has an AVX2 path for CPUs without the SHA extensions, where the
@@ -210,6 +218,12 @@ pub fn trial_key(study: &Study, index: usize, input: &str, plugins: [&PluginPrin
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn hex_writes_two_lowercase_digits_a_byte() {
+        assert_eq!(hex([0x00, 0x0F, 0xF0, 0xFF, 0xA5, 0x3C]), "000ff0ffa53c");
+        assert_eq!(hex([]), "");
+    }
 
     #[test]
     fn sha256_of_known_text() {
