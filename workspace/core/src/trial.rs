@@ -467,15 +467,12 @@ pub fn run<'p>(
             ),
         ));
     }
-    let kinematics = derivatives(&angles, rate);
+    let kinematics = derivatives(angles, rate);
     let incomplete = frames_missing(kinematics.iter().map(Vec::as_slice), frames);
 
     // Repetitions on the driving coordinate.
-    let drive = if driving == "theta_u" {
-        &kinematics[0]
-    } else {
-        &kinematics[3]
-    };
+    let drive_index = if driving == "theta_u" { 0 } else { 3 };
+    let drive = &kinematics[drive_index];
     let target = exercise.range_deg.map(f64::to_radians);
     let windows = reps::segment(drive, target);
     let missing = |from: usize, to: usize| {
@@ -524,10 +521,12 @@ pub fn run<'p>(
         range_deg: exercise.range_deg,
         gravity: study.processing.gravity,
     };
-    let kin_table = kinematic_table(&kinematics);
+    let kin_table = kinematic_table(kinematics);
     let torques = model
         .call(&torque_request, &kin_table)
         .map_err(plugin_error(trial))?;
+    let kinematics = kinematics_back(kin_table);
+    let drive = &kinematics[drive_index];
     check_columns(
         trial,
         plugins.model,
@@ -788,20 +787,34 @@ fn frames_missing<'a>(columns: impl Iterator<Item = &'a [f64]>, frames: usize) -
 }
 
 /// θ and its first two derivatives for both coordinates.
-fn derivatives(angles: &Table, rate: f64) -> [Vec<f64>; 6] {
-    let u = angles.get("theta_u").unwrap_or_default().to_vec();
-    let f = angles.get("theta_f").unwrap_or_default().to_vec();
+fn derivatives(mut angles: Table, rate: f64) -> [Vec<f64>; 6] {
+    let mut take = |name: &str| {
+        angles
+            .columns
+            .iter_mut()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| std::mem::take(v))
+            .unwrap_or_default()
+    };
+    let (u, f) = (take("theta_u"), take("theta_f"));
     let (du, ddu) = (derivative::first(&u, rate), derivative::second(&u, rate));
     let (df, ddf) = (derivative::first(&f, rate), derivative::second(&f, rate));
     [u, du, ddu, f, df, ddf]
 }
 
-fn kinematic_table(k: &[Vec<f64>; 6]) -> Table {
+/// The kinematics moved into the model's input table, and [`kinematics_back`] takes them out again after the
+/// call: copying them in was six columns a trial.
+fn kinematic_table(k: [Vec<f64>; 6]) -> Table {
     let mut t = Table::new();
     for (name, values) in kinematic_columns::ALL.iter().zip(k) {
-        t.push(*name, values.clone());
+        t.push(*name, values);
     }
     t
+}
+
+fn kinematics_back(table: Table) -> [Vec<f64>; 6] {
+    let mut columns = table.columns.into_iter().map(|(_, v)| v);
+    std::array::from_fn(|_| columns.next().unwrap_or_default())
 }
 
 #[cfg(test)]
