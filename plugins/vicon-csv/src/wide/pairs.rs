@@ -25,27 +25,44 @@ pub(super) unsafe fn plain_run_avx2(
 ) -> usize {
     let mut column = from;
     while column < to {
-        // SAFETY: `2 <= column`, `column + 1 < to`, and the caller's contract.
-        if column + 1 < to
-            && let Some((a, b)) = unsafe { pair(row, column, scale) }
-        {
-            // SAFETY: `column - 1 < to - 2`, within `values`.
-            unsafe {
-                values.get_unchecked_mut(column - 2).push(a);
-                values.get_unchecked_mut(column - 1).push(b);
-            }
-            column += 2;
-            continue;
+        // SAFETY: the caller's contract, with `2 <= column < to`.
+        match unsafe { pair_or_one(row, (column, to), scale, values) } {
+            Some(next) => column = next,
+            None => return column,
         }
-        // SAFETY: as in `plain_run`.
-        let Some(v) = (unsafe { one(row, column, scale) }) else {
-            return column;
-        };
-        // SAFETY: `column - 2 < to - 2`, within `values`.
-        unsafe { values.get_unchecked_mut(column - 2) }.push(v);
-        column += 1;
     }
     to
+}
+
+/// Reads cell `column`, and `column + 1` with it when [`pair`] takes both, pushing the values; the next column
+/// to read, or `None` when cell `column` is one [`one`] declines.
+///
+/// # Safety
+/// AVX2; `2 <= column < to`, and as [`super::x86::plain_run`] for the run `(column, to)`.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) unsafe fn pair_or_one(
+    row: &Row,
+    (column, to): (usize, usize),
+    scale: &Scale,
+    values: &mut [Vec<f64>],
+) -> Option<usize> {
+    // SAFETY: `2 <= column`, `column + 1 < to`, and the caller's contract.
+    if column + 1 < to
+        && let Some((a, b)) = unsafe { pair(row, column, scale) }
+    {
+        // SAFETY: `column - 1 < to - 2`, within `values`.
+        unsafe {
+            values.get_unchecked_mut(column - 2).push(a);
+            values.get_unchecked_mut(column - 1).push(b);
+        }
+        return Some(column + 2);
+    }
+    // SAFETY: as in `plain_run`.
+    let v = unsafe { one(row, column, scale) }?;
+    // SAFETY: `column - 2 < to - 2`, within `values`.
+    unsafe { values.get_unchecked_mut(column - 2) }.push(v);
+    Some(column + 1)
 }
 
 /// The values of cells `column` and `column + 1`, when both are plain decimals of at most 15 bytes and
@@ -56,7 +73,7 @@ pub(super) unsafe fn plain_run_avx2(
 /// `scale.exponents` holds more than `column - 1` entries.
 #[target_feature(enable = "avx2")]
 #[inline]
-pub(super) unsafe fn pair(row: &Row, column: usize, scale: &Scale) -> Option<(f64, f64)> {
+unsafe fn pair(row: &Row, column: usize, scale: &Scale) -> Option<(f64, f64)> {
     let base = row.buffer.as_ptr();
     let span = row.buffer.len() - row.at;
     // SAFETY: `1 <= column - 1` and `column + 1 < ends.len()`.

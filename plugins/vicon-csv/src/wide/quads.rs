@@ -5,8 +5,7 @@
 
 use std::arch::x86_64::*;
 
-use super::pairs::pair;
-use super::x86::one;
+use super::pairs::pair_or_one;
 use super::{Row, Scale};
 use crate::grammar::POW10;
 
@@ -35,7 +34,7 @@ pub(super) fn available() -> bool {
 }
 
 /// [`super::x86::plain_run`] four cells at a time where all four are plain decimals of at most 15 bytes in a
-/// section whose columns share one unit; two or one at a time elsewhere ([`pair`], [`one`]), so that it
+/// section whose columns share one unit; two or one at a time elsewhere ([`pair_or_one`]), so that it
 /// reads exactly what [`super::x86::plain_run`] reads.
 ///
 /// # Safety
@@ -66,31 +65,17 @@ pub(super) unsafe fn plain_run_avx512(
             column += 4;
             continue;
         }
-        if column + 1 < to
-            // SAFETY: as in `pairs::plain_run_avx2`.
-            && let Some((a, b)) = unsafe { pair(row, column, scale) }
-        {
-            // SAFETY: `column - 1 < to - 2`, within `values`.
-            unsafe {
-                values.get_unchecked_mut(column - 2).push(a);
-                values.get_unchecked_mut(column - 1).push(b);
-            }
-            column += 2;
-            continue;
+        // SAFETY: as in `pairs::plain_run_avx2`; AVX-512 F implies AVX2.
+        match unsafe { pair_or_one(row, (column, to), scale, values) } {
+            Some(next) => column = next,
+            None => return column,
         }
-        // SAFETY: as in `x86::plain_run`.
-        let Some(v) = (unsafe { one(row, column, scale) }) else {
-            return column;
-        };
-        // SAFETY: `column - 2 < to - 2`, within `values`.
-        unsafe { values.get_unchecked_mut(column - 2) }.push(v);
-        column += 1;
     }
     to
 }
 
 /// The values of cells `column` to `column + 3` when all four are plain decimals of 1 to 15 bytes that end in
-/// a digit, each over `powers[digits after its point]`; `None` leaves them to [`pair`] and [`one`].
+/// a digit, each over `powers[digits after its point]`; `None` leaves them to [`pair_or_one`].
 ///
 /// # Safety
 /// AVX-512 F, BW, DQ and VL, and POPCNT; `2 <= column`, `column + 3 < row.ends.len()` and

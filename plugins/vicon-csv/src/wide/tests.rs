@@ -122,49 +122,56 @@ fn read(before: &[u8], cell: &str, after: &[u8]) -> Option<Decimal> {
     decimal(&window, end, cell.len())
 }
 
+/// Cells a plain decimal reader must read or decline: signs, points and lengths at the edges, and bytes
+/// that are no part of a number.
+const ODD_CELLS: [&str; 36] = [
+    "0",
+    "-0",
+    "+1",
+    "1.",
+    ".5",
+    "-.5",
+    "123.4567",
+    "-1234.5679",
+    "0.0001",
+    "12345678",
+    "123456789012345",
+    "1234567890123456",
+    "-12345678901234",
+    "1234567.12345678",
+    "99999999.9999999",
+    ".",
+    "-",
+    "+",
+    "",
+    "1.2.3",
+    "1e5",
+    " 2",
+    "3 ",
+    "--1",
+    "1-",
+    "12,5",
+    "0000000000000012",
+    "-00000000000012.5",
+    "é",
+    "1\u{0}",
+    "9/",
+    ":9",
+    "+-1",
+    "-+1",
+    "000000000000001",
+    "99999999.999999",
+];
+
 #[test]
 fn cells_read_as_the_general_parser_reads_them() {
     if !available() {
         return;
     }
-    let cells = [
-        "0",
-        "-0",
-        "+1",
-        "1.",
-        ".5",
-        "-.5",
-        "123.4567",
-        "-1234.5679",
-        "0.0001",
-        "12345678",
-        "123456789012345",
-        "1234567890123456",
-        "-12345678901234",
-        "1234567.12345678",
-        "99999999.9999999",
-        ".",
-        "-",
-        "+",
-        "",
-        "1.2.3",
-        "1e5",
-        " 2",
-        "3 ",
-        "--1",
-        "1-",
-        "12,5",
-        "0000000000000012",
-        "-00000000000012.5",
-        "é",
-        "1\u{0}",
-        "9/",
-        ":9",
-    ];
     // What comes before a cell (another cell, a delimiter, digits, a point or a sign) must not be
     // read as part of it.
     let befores: [&[u8]; 5] = [b"", b",", b"12345678901234567", b"-.", b"+"];
-    for (cell, before) in cells.into_iter().flat_map(|c| befores.map(|b| (c, b))) {
+    for (cell, before) in ODD_CELLS.into_iter().flat_map(|c| befores.map(|b| (c, b))) {
         for after in [&b","[..], b"\n", b"99999999", b"........"] {
             let fast = read(before, cell, after).map(Decimal::value);
             let general = grammar::value(cell, false);
@@ -188,39 +195,11 @@ fn cells_read_as_the_general_parser_reads_them() {
 
 #[test]
 fn two_cells_at_a_time_read_what_one_at_a_time_reads() {
-    let cells = [
-        "0",
-        "-0",
-        "+1",
-        "1.",
-        ".5",
-        "-.5",
-        "123.4567",
-        "-1234.5679",
-        "0.0001",
-        "12345678",
-        "123456789012345",
-        "1234567890123456",
-        "-12345678901234",
-        "1234567.12345678",
-        ".",
-        "-",
-        "",
-        "1.2.3",
-        "1e5",
-        " 2",
-        "--1",
-        "1-",
-        "+-1",
-        "-+1",
-        "9/",
-        ":9",
-        "é",
-        "000000000000001",
-        "99999999.999999",
-    ];
     // Every ordered pair, either side of an even or odd number of cells before it, in each unit.
-    for (a, b) in cells.iter().flat_map(|a| cells.iter().map(move |b| (a, b))) {
+    for (a, b) in ODD_CELLS
+        .iter()
+        .flat_map(|a| ODD_CELLS.iter().map(move |b| (a, b)))
+    {
         for line in [
             format!("1,0,{a},{b}"),
             format!("1,0,{a},{b},-7.25"),
