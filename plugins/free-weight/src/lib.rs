@@ -5,7 +5,7 @@ mod printed;
 #[cfg(test)]
 mod tests;
 
-use armbench_dynamics::{HandLoad, Segment, two_link_arm};
+use armbench_dynamics::{HandLoad, Segment, Trig, two_link_arm};
 use armbench_plugin_api::model_reply;
 use armbench_plugin_api::requests::SegmentParams;
 use armbench_plugin_api::{Model, PluginError, Table, TorqueRequest};
@@ -123,7 +123,7 @@ impl Model for FreeWeight {
                 Vector2::from(s.qd),
                 Vector2::from(s.qdd),
             );
-            let at = chain.sample(&bare, (&q, &qd, &qdd), &direction);
+            let at = chain.sample_with(&bare, &Trig::new(s.sin, s.cos), (&qd, &qdd), &direction);
             let (mut shoulder, mut elbow) = (at.torques.shoulder, at.torques.elbow);
             let mut inertia = at.inertia;
             let mut device = inertia - at.bare_inertia;

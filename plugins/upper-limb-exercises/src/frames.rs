@@ -49,28 +49,33 @@ pub struct ExercisePlane {
 }
 
 impl ExercisePlane {
-    /// Absolute angle from the downward vertical of the segment `from → to`, projected on the plane.
-    pub fn angle(&self, from: &Vec3, to: &Vec3) -> f64 {
+    /// The absolute angle from the downward vertical of the segment `from → to`, projected on the plane, is
+    /// `atan2` of the two sides given here; the caller takes a whole column's arc tangents at once.
+    pub fn angle_sides(&self, from: &Vec3, to: &Vec3) -> (f64, f64) {
         let d = to.sub(from);
-        d.dot(&self.horizontal).atan2(-d.dot(&self.up))
+        (d.dot(&self.horizontal), -d.dot(&self.up))
     }
 }
 
-/// Builds the plane from the thorax markers; `None` when a marker is missing or C7→CLAV is vertical.
-pub fn exercise_plane(c7: Vec3, clav: Vec3, plane: Plane) -> Option<ExercisePlane> {
+/// Builds the plane from the thorax markers. Where a marker is missing or C7→CLAV is vertical there is no
+/// plane: its horizontal axis is NaN, and so is every angle measured in it.
+pub fn exercise_plane(c7: Vec3, clav: Vec3, plane: Plane) -> ExercisePlane {
     let up = Vec3::new(0.0, 0.0, 1.0);
     let forward = clav.sub(&c7);
     let horizontal_forward = forward.sub(&up.scale(forward.dot(&up)));
     let n = horizontal_forward.norm();
-    if !n.is_finite() || n < 1e-6 {
-        return None;
-    }
-    let anterior = horizontal_forward.scale(1.0 / n);
+    // A select, not an early return, so that the loop over a trial's samples stays vector code.
+    let inverse = if n.is_finite() && n >= 1e-6 {
+        1.0 / n
+    } else {
+        f64::NAN
+    };
+    let anterior = horizontal_forward.scale(inverse);
     let horizontal = match plane {
         Plane::Sagittal => anterior,
         Plane::Frontal => anterior.cross(&up),
     };
-    Some(ExercisePlane { horizontal, up })
+    ExercisePlane { horizontal, up }
 }
 
 /// The x, y, z columns of a marker.

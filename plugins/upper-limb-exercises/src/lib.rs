@@ -69,32 +69,35 @@ impl Exercise for UpperLimbExercises {
         if let Some(driving) = &request.nominal_deg {
             return Ok(self.nominal(driving));
         }
-        let m: Vec<[&[f64]; 3]> = MARKERS
-            .iter()
-            .map(|name| marker(markers, name))
-            .collect::<Result<_, _>>()?;
+        let mut m = [[&[][..]; 3]; MARKERS.len()];
+        for (columns, name) in m.iter_mut().zip(MARKERS) {
+            *columns = marker(markers, name)?;
+        }
         let rows = markers.rows()?;
+        // Cut to `rows` (every column's length, as `rows` checked), so the loop below needs no bounds checks.
+        let m = m.map(|axes| axes.map(|c| &c[..rows.min(c.len())]));
         let at = |k: usize, i: usize| Vec3::new(m[k][0][i], m[k][1][i], m[k][2][i]);
         let offset = Vec3::new(
             self.config.shoulder_offset_m[0],
             self.config.shoulder_offset_m[1],
             self.config.shoulder_offset_m[2],
         );
-        let (mut theta_u, mut theta_f) = (Vec::with_capacity(rows), Vec::with_capacity(rows));
+        let (plane, hand_fraction) = (self.movement.plane(), self.config.hand_fraction);
+        // The sides of each angle first, then their arc tangents a column at a time (armbench-trig).
+        let mut sides = [(); 4].map(|()| vec![0.0; rows]);
+        let [upper_y, upper_x, fore_y, fore_x] = sides.each_mut().map(|s| &mut s[..rows]);
         for i in 0..rows {
             let (c7, clav, rsho) = (at(0, i), at(1, i), at(2, i));
             let elbow = at(3, i).midpoint(&at(4, i));
             let wrist = at(5, i).midpoint(&at(6, i));
-            let hand = wrist.lerp(&at(7, i), self.config.hand_fraction);
+            let hand = wrist.lerp(&at(7, i), hand_fraction);
             let shoulder = rsho.add(&offset);
-            let Some(plane) = frames::exercise_plane(c7, clav, self.movement.plane()) else {
-                theta_u.push(f64::NAN);
-                theta_f.push(f64::NAN);
-                continue;
-            };
-            theta_u.push(plane.angle(&shoulder, &elbow));
-            theta_f.push(plane.angle(&elbow, &hand));
+            let plane = frames::exercise_plane(c7, clav, plane);
+            (upper_y[i], upper_x[i]) = plane.angle_sides(&shoulder, &elbow);
+            (fore_y[i], fore_x[i]) = plane.angle_sides(&elbow, &hand);
         }
+        let theta_u = armbench_trig::atan2(&sides[0], &sides[1]);
+        let theta_f = armbench_trig::atan2(&sides[2], &sides[3]);
         Ok(self.reply(theta_u, theta_f))
     }
 }

@@ -11,7 +11,7 @@ pub mod motion;
 
 pub use arm::{HandLoad, Segment, two_link_arm};
 pub use chain::{Body, Chain, ForceParts, Frame, JointTorques, Point, Sample, Spring};
-pub use lumped::Lumped;
+pub use lumped::{Lumped, Trig};
 pub use motion::Motion;
 
 /// Standard gravity, m/s². The paper's numbers (14.92 N·m …) are reproduced with 9.81.

@@ -139,7 +139,8 @@ impl Chain {
 }
 
 /// The sines and cosines one sample needs: of each link's angle and of the elbow's, Δ = θ_f − θ_u.
-struct Trig {
+#[derive(Clone, Copy, Debug)]
+pub struct Trig {
     sin: [f64; 2],
     cos: [f64; 2],
     sin_delta: f64,
@@ -147,12 +148,19 @@ struct Trig {
 }
 
 impl Trig {
-    fn of(q: &Vector2<f64>) -> Trig {
+    /// From (θ_u, θ_f).
+    pub fn of(q: &Vector2<f64>) -> Trig {
         let (su, cu) = q[0].sin_cos();
         let (sf, cf) = q[1].sin_cos();
+        Trig::new([su, sf], [cu, cf])
+    }
+
+    /// From sin θ and cos θ of (upper arm, forearm), taken elsewhere (a whole column at a time).
+    pub fn new(sin: [f64; 2], cos: [f64; 2]) -> Trig {
+        let ([su, sf], [cu, cf]) = (sin, cos);
         Trig {
-            sin: [su, sf],
-            cos: [cu, cf],
+            sin,
+            cos,
             sin_delta: sf * cu - cf * su,
             cos_delta: cf * cu + sf * su,
         }
@@ -208,12 +216,22 @@ impl Lumped {
         (q, qd, qdd): (&Vector2<f64>, &Vector2<f64>, &Vector2<f64>),
         s: &Vector2<f64>,
     ) -> Sample {
-        let t = Trig::of(q);
-        let m = self.mass_matrix(&t);
+        self.sample_with(bare, &Trig::of(q), (qd, qdd), s)
+    }
+
+    /// [`Lumped::sample`] with the sines and cosines of θ given.
+    pub fn sample_with(
+        &self,
+        bare: &Lumped,
+        t: &Trig,
+        (qd, qdd): (&Vector2<f64>, &Vector2<f64>),
+        s: &Vector2<f64>,
+    ) -> Sample {
+        let m = self.mass_matrix(t);
         Sample {
-            torques: JointTorques::from_parts(&self.parts(&t, &m, qd, qdd)),
+            torques: JointTorques::from_parts(&self.parts(t, &m, qd, qdd)),
             inertia: s.dot(&(m * s)),
-            bare_inertia: s.dot(&(bare.mass_matrix(&t) * s)),
+            bare_inertia: s.dot(&(bare.mass_matrix(t) * s)),
         }
     }
 }

@@ -5,6 +5,7 @@ use nalgebra::Vector2;
 use crate::GRAVITY as G;
 use crate::arm::{HandLoad, Segment, two_link_arm};
 use crate::chain::{Body, Chain, Frame, JointTorques, Point, Spring};
+use crate::lumped::Trig;
 
 /// Table 2, male: 280/352 mm, 2.09/1.25 kg, COM 0.5772/0.4574, radius of gyration 28.5/27.6 %.
 fn male() -> (Segment, Segment) {
@@ -456,13 +457,20 @@ fn a_lumped_sample_is_the_general_chains_to_rounding() {
         }
         for direction in [Vector2::new(1.0, 1.0), Vector2::new(0.0, 1.0)] {
             let one = chain.sample(&bare, (&q, &qd, &qdd), &direction);
-            let other = lumped.sample(&lumped_bare, (&q, &qd, &qdd), &direction);
-            let pairs = one.torques.shoulder.iter().zip(&other.torques.shoulder);
-            for (a, b) in pairs.chain(one.torques.elbow.iter().zip(&other.torques.elbow)) {
-                assert!(close(*a, *b, 1e-12), "{a} vs {b}");
+            // The model plugins give the sines and cosines of whole columns, from armbench-trig.
+            let (sin, cos) = armbench_trig::sin_cos(q.as_slice());
+            let given = Trig::new([sin[0], sin[1]], [cos[0], cos[1]]);
+            for other in [
+                lumped.sample(&lumped_bare, (&q, &qd, &qdd), &direction),
+                lumped.sample_with(&lumped_bare, &given, (&qd, &qdd), &direction),
+            ] {
+                let pairs = one.torques.shoulder.iter().zip(&other.torques.shoulder);
+                for (a, b) in pairs.chain(one.torques.elbow.iter().zip(&other.torques.elbow)) {
+                    assert!(close(*a, *b, 1e-12), "{a} vs {b}");
+                }
+                assert!(close(one.inertia, other.inertia, 1e-13));
+                assert!(close(one.bare_inertia, other.bare_inertia, 1e-13));
             }
-            assert!(close(one.inertia, other.inertia, 1e-13));
-            assert!(close(one.bare_inertia, other.bare_inertia, 1e-13));
         }
     }
 }

@@ -4,12 +4,15 @@
 use crate::requests::{kinematic_columns, torque_columns};
 use crate::{PluginError, Table};
 
-/// One sample of the input: θ, θ̇, θ̈ for (upper arm, forearm), absolute angles, rad.
+/// One sample of the input: θ, θ̇, θ̈ for (upper arm, forearm), absolute angles, rad, and sin θ, cos θ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     pub q: [f64; 2],
     pub qd: [f64; 2],
     pub qdd: [f64; 2],
+    /// Taken for the whole column at once (`armbench_trig`), which is several times faster than per sample.
+    pub sin: [f64; 2],
+    pub cos: [f64; 2],
 }
 
 /// One reply row. Each joint's torque as its (inertial, gravity, spring) parts, N·m; the total is their sum.
@@ -33,11 +36,9 @@ pub fn per_sample(
         .map(|name| kinematics.require(name))
         .collect::<Result<Vec<_>, _>>()?;
     let rows = kinematics.rows()?;
-    // Not `vec![Vec::with_capacity(rows); n]`: its clones are empty vectors without the capacity, which then
-    // grew by doubling, a copy at a time.
-    let mut out: Vec<Vec<f64>> = (0..torque_columns::ALL.len())
-        .map(|_| Vec::with_capacity(rows))
-        .collect();
+    let (sin_u, cos_u) = armbench_trig::sin_cos(inputs[0]);
+    let (sin_f, cos_f) = armbench_trig::sin_cos(inputs[3]);
+    let mut out = vec![vec![0.0; rows]; torque_columns::ALL.len()];
     // One row across six columns: an index reads plainer than six zipped iterators.
     #[allow(clippy::needless_range_loop)]
     for i in 0..rows {
@@ -45,6 +46,8 @@ pub fn per_sample(
             q: [inputs[0][i], inputs[3][i]],
             qd: [inputs[1][i], inputs[4][i]],
             qdd: [inputs[2][i], inputs[5][i]],
+            sin: [sin_u[i], sin_f[i]],
+            cos: [cos_u[i], cos_f[i]],
         };
         let r = row(&sample);
         let values = [
@@ -60,7 +63,7 @@ pub fn per_sample(
             r.inertia_device,
         ];
         for (column, value) in out.iter_mut().zip(values) {
-            column.push(value);
+            column[i] = value;
         }
     }
     let mut table = Table::new();
@@ -83,11 +86,16 @@ mod tests {
         {
             input.push(*name, vec![v, v]);
         }
-        let reply = per_sample(&input, |s| Row {
-            shoulder: [s.qdd[0], s.q[0], 0.5],
-            elbow: [s.qd[1], 0.0, 0.0],
-            inertia_eff: 0.2,
-            inertia_device: 0.1,
+        let reply = per_sample(&input, |s| {
+            // θ_u = 1 and θ_f = 4 rad (columns 1 and 4 of the six).
+            assert!((s.sin[0] - 1f64.sin()).abs() < 1e-15 && (s.cos[0] - 1f64.cos()).abs() < 1e-15);
+            assert!((s.sin[1] - 4f64.sin()).abs() < 1e-15 && (s.cos[1] - 4f64.cos()).abs() < 1e-15);
+            Row {
+                shoulder: [s.qdd[0], s.q[0], 0.5],
+                elbow: [s.qd[1], 0.0, 0.0],
+                inertia_eff: 0.2,
+                inertia_device: 0.1,
+            }
         })
         .expect("reply");
         assert_eq!(reply.get(torque_columns::SHOULDER), Some(&[4.5, 4.5][..]));
