@@ -62,6 +62,15 @@ fn loads_and_runs(stem: &str, name: &str) {
     ];
     kinematics.push("theta_u", theta.to_vec());
     let out = instance.call(&request(), &kinematics).expect("ran");
+    // The reply's columns are read where the plugin wrote them, not copied; they stay as they were through a
+    // later call and after the instance is gone, until the table that holds them is dropped.
+    assert!(out.columns.iter().all(|(_, c)| c.is_lent()), "{name}");
+    let mut other = Table::new();
+    other.push("theta_u", vec![1.0, 1.0, 1.0]);
+    let again = instance.call(&request(), &other).expect("ran again");
+    drop(instance);
+    assert_ne!(again.get("tau_shoulder"), out.get("tau_shoulder"), "{name}");
+    drop(again);
     // load_kg · gravity · sin θ_u: 2 · 10 · (0, ½, 1).
     let tau = out.get("tau_shoulder").expect("tau_shoulder");
     for (found, expected) in tau.iter().zip([0.0, 10.0, 20.0]) {

@@ -81,7 +81,7 @@ pub fn place(
         }
     }
     let mut table = Table::new();
-    table.columns = columns;
+    table.columns = columns.into_iter().map(|(n, v)| (n, v.into())).collect();
     Ok(table)
 }
 

@@ -159,7 +159,7 @@ pub(crate) fn build(
                     format!("{prefix}{stem}.{}", c.name)
                 };
                 // Names are unique by construction, so `Table::push`'s search for an existing one is skipped.
-                table.columns.push((name, c.values));
+                table.columns.push((name, c.values.into()));
             }
         }
     }

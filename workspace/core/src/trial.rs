@@ -398,8 +398,11 @@ pub fn run<'p>(
                     ),
                 ));
             }
-            gap_report += gaps::fill(&mut values, max_run);
-            markers.push(column, values);
+            // A lent column (the plugin's reply) is copied only to be written: here where it has gaps.
+            if gaps::has_gaps(&values) {
+                gap_report += gaps::fill(values.to_mut(), max_run);
+            }
+            markers.push_column(column, values);
         }
     }
     let cutoff_hz = match study.processing.cutoff {
@@ -415,7 +418,7 @@ pub fn run<'p>(
     let mut columns: Vec<&mut [f64]> = markers
         .columns
         .iter_mut()
-        .map(|(_, v)| v.as_mut_slice())
+        .map(|(_, v)| v.to_mut().as_mut_slice())
         .collect();
     filter.apply_columns(&mut columns);
     let missing_frame = frames_missing(markers.columns.iter().map(|(_, v)| v.as_slice()), frames);
@@ -722,7 +725,7 @@ pub fn run<'p>(
 fn used_kinematics(k: &[Vec<f64>; 6], windows: &[(usize, usize)]) -> Table {
     let mut t = Table::new();
     for (name, values) in kinematic_columns::ALL.iter().zip(k) {
-        let rows = windows
+        let rows: Vec<f64> = windows
             .iter()
             .flat_map(|&(from, to)| values[from..=to].iter().copied())
             .collect();
@@ -793,7 +796,7 @@ fn derivatives(mut angles: Table, rate: f64) -> [Vec<f64>; 6] {
             .columns
             .iter_mut()
             .find(|(n, _)| n == name)
-            .map(|(_, v)| std::mem::take(v))
+            .map(|(_, v)| std::mem::take(v).into_vec())
             .unwrap_or_default()
     };
     let (u, f) = (take("theta_u"), take("theta_f"));
@@ -813,7 +816,7 @@ fn kinematic_table(k: [Vec<f64>; 6]) -> Table {
 }
 
 fn kinematics_back(table: Table) -> [Vec<f64>; 6] {
-    let mut columns = table.columns.into_iter().map(|(_, v)| v);
+    let mut columns = table.columns.into_iter().map(|(_, v)| v.into_vec());
     std::array::from_fn(|_| columns.next().unwrap_or_default())
 }
 

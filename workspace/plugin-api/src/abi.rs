@@ -118,7 +118,8 @@ impl RawTable {
 }
 
 /// What a plugin hands back from `create` and `run`. Everything it points at belongs to the plugin and stays
-/// valid until the host passes the reply to `release`.
+/// valid and unchanged until the host passes the reply to `release`, which the host may do after later calls,
+/// after the instance is destroyed, and from another thread: it keeps replies' columns rather than copying them.
 #[repr(C)]
 #[derive(Debug)]
 pub struct RawReply {

@@ -7,7 +7,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use crate::abi::PluginKind;
 use crate::abi::{RawColumn, RawReply, RawStr, RawTable, STATUS_ERROR, STATUS_OK, STATUS_PANIC};
 use crate::requests::{AnglesRequest, CaptureRequest, TorqueRequest};
-use crate::table::Table;
+use crate::table::{Column, Table};
 use crate::traits::{Exercise, Model, PluginError, Source};
 
 /// What the generic functions need of a plugin, whatever its kind.
@@ -61,7 +61,7 @@ struct ReplyOwner {
     message: String,
     meta: String,
     names: Vec<String>,
-    data: Vec<Vec<f64>>,
+    data: Vec<Column>,
     columns: Vec<RawColumn>,
 }
 
@@ -69,7 +69,7 @@ fn fill_reply(reply: &mut RawReply, status: i32, message: String, table: Option<
     let (meta, names, data) = match table {
         Some(t) => {
             let meta = t.meta.to_string();
-            let (names, data): (Vec<String>, Vec<Vec<f64>>) = t.columns.into_iter().unzip();
+            let (names, data): (Vec<String>, Vec<Column>) = t.columns.into_iter().unzip();
             (meta, names, data)
         }
         None => (String::new(), Vec::new(), Vec::new()),
@@ -161,12 +161,16 @@ fn read_table(input: RawTable) -> Result<Table, PluginError> {
         for col in raw {
             let name = std::str::from_utf8(unsafe { col.name.as_bytes() })
                 .map_err(|e| PluginError(format!("input column name is not UTF-8: {e}")))?;
-            let data = if col.len == 0 {
-                &[][..]
-            } else {
-                unsafe { std::slice::from_raw_parts(col.data, col.len) }
-            };
-            table.columns.push((name.to_string(), data.to_vec()));
+            if col.len > 0 && col.data.is_null() {
+                return Err(PluginError(format!(
+                    "input column `{name}` has a null data pointer"
+                )));
+            }
+            // SAFETY: read where the host keeps it, unchanged for the call: this table lives only for the call
+            // (see `run`), the trait methods see it behind `&`, and a clone of a column lent for the call is a
+            // copy.
+            let data = unsafe { Column::lent(col.data, col.len, None) };
+            table.columns.push((name.to_string(), data));
         }
     }
     Ok(table)

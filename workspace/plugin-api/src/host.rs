@@ -6,11 +6,14 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use std::any::Any;
+use std::sync::Arc;
+
 use crate::abi::{
     ABI_VERSION, ENTRY_SYMBOL, PluginDescriptor, PluginKind, RawColumn, RawReply, RawStr, RawTable,
-    STATUS_OK, STATUS_PANIC, V1_DESCRIPTOR_SIZE,
+    ReleaseFn, STATUS_OK, STATUS_PANIC, V1_DESCRIPTOR_SIZE,
 };
-use crate::table::Table;
+use crate::table::{Column, Table};
 
 #[derive(Debug, thiserror::Error)]
 pub enum HostError {
@@ -148,26 +151,48 @@ pub fn open(path: &Path) -> Result<Option<LoadedPlugin>, HostError> {
 
 /// A reply as the host sees it, released when dropped.
 struct Reply<'a> {
-    raw: RawReply,
+    raw: Kept,
     plugin: &'a LoadedPlugin,
 }
 
-impl Drop for Reply<'_> {
+/// A filled reply and the function that releases it, called when the last column lent from it is dropped.
+struct Kept {
+    raw: RawReply,
+    release: ReleaseFn,
+}
+
+// SAFETY: ABI v1 says a reply's memory belongs to the plugin and stays valid and unchanged until `release`, which
+// frees what one `run` or `create` allocated and touches no other state, so any thread may read it and release it.
+unsafe impl Send for Kept {}
+// SAFETY: as above; the host only reads it.
+unsafe impl Sync for Kept {}
+
+impl Drop for Kept {
     fn drop(&mut self) {
         // SAFETY: the reply was filled by this plugin and is released once.
-        unsafe { (self.plugin.descriptor.release)(&mut self.raw) };
+        unsafe { (self.release)(&mut self.raw) };
     }
 }
 
-impl Reply<'_> {
+impl<'a> Reply<'a> {
+    fn new(plugin: &'a LoadedPlugin) -> Self {
+        Reply {
+            raw: Kept {
+                raw: RawReply::empty(),
+                release: plugin.descriptor.release,
+            },
+            plugin,
+        }
+    }
+
     fn message(&self) -> String {
         // SAFETY: valid until release.
-        String::from_utf8_lossy(unsafe { self.raw.message.as_bytes() }).into_owned()
+        String::from_utf8_lossy(unsafe { self.raw.raw.message.as_bytes() }).into_owned()
     }
 
     fn check(&self) -> Result<(), HostError> {
         let plugin = self.plugin.name.clone();
-        match self.raw.status {
+        match self.raw.raw.status {
             STATUS_OK => Ok(()),
             STATUS_PANIC => Err(HostError::Panicked {
                 plugin,
@@ -180,12 +205,13 @@ impl Reply<'_> {
         }
     }
 
-    fn table(&self) -> Result<Table, HostError> {
+    /// The reply's table, its columns lent from the reply, which lives until the last of them is dropped.
+    fn table(self) -> Result<Table, HostError> {
         let malformed = |message: String| HostError::Malformed {
             plugin: self.plugin.name.clone(),
             message,
         };
-        let raw = self.raw.table;
+        let raw = self.raw.raw.table;
         // SAFETY: valid until release.
         let meta_bytes = unsafe { raw.meta_json.as_bytes() };
         let meta = if meta_bytes.is_empty() {
@@ -203,6 +229,7 @@ impl Reply<'_> {
         }
         // SAFETY: valid until release.
         let columns = unsafe { std::slice::from_raw_parts(raw.columns, raw.n_columns) };
+        let keep: Arc<dyn Any + Send + Sync> = Arc::new(self.raw);
         for col in columns {
             // SAFETY: valid until release.
             let name = std::str::from_utf8(unsafe { col.name.as_bytes() })
@@ -212,11 +239,8 @@ impl Reply<'_> {
                     "column `{name}` has a null data pointer"
                 )));
             }
-            let data = if col.len == 0 {
-                Vec::new()
-            } else {
-                unsafe { std::slice::from_raw_parts(col.data, col.len) }.to_vec()
-            };
+            // SAFETY: the samples stay valid and unchanged until release, which `keep` holds off.
+            let data = unsafe { Column::lent(col.data, col.len, Some(Arc::clone(&keep))) };
             if table.get(name).is_some() {
                 return Err(malformed(format!("column `{name}` appears twice")));
             }
@@ -230,12 +254,11 @@ impl LoadedPlugin {
     pub fn instantiate(&self, config: &serde_json::Value) -> Result<Instance<'_>, HostError> {
         let config = config.to_string();
         let mut instance: *mut c_void = std::ptr::null_mut();
-        let mut reply = Reply {
-            raw: RawReply::empty(),
-            plugin: self,
-        };
+        let mut reply = Reply::new(self);
         // SAFETY: arguments valid for the call; the plugin catches its own panics.
-        unsafe { (self.descriptor.create)(RawStr::borrow(&config), &mut instance, &mut reply.raw) };
+        unsafe {
+            (self.descriptor.create)(RawStr::borrow(&config), &mut instance, &mut reply.raw.raw)
+        };
         reply.check()?;
         if instance.is_null() {
             return Err(HostError::Malformed {
@@ -285,17 +308,14 @@ impl Instance<'_> {
             columns: columns.as_ptr(),
             n_columns: columns.len(),
         };
-        let mut reply = Reply {
-            raw: RawReply::empty(),
-            plugin: self.plugin,
-        };
+        let mut reply = Reply::new(self.plugin);
         // SAFETY: everything passed lives until the call returns; the plugin catches its own panics.
         unsafe {
             (self.plugin.descriptor.run)(
                 self.ptr,
                 RawStr::borrow(&request),
                 raw_input,
-                &mut reply.raw,
+                &mut reply.raw.raw,
             )
         };
         reply.check()?;

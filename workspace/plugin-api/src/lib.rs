@@ -25,7 +25,7 @@ mod traits;
 
 pub use abi::{ABI_VERSION, ENTRY_SYMBOL, PluginKind};
 pub use requests::{AnglesRequest, CaptureRequest, SegmentParams, SubjectParams, TorqueRequest};
-pub use table::Table;
+pub use table::{Column, Table};
 pub use traits::{Exercise, Model, PluginError, Source};
 
 #[doc(hidden)]

@@ -38,7 +38,10 @@ pub fn per_sample(
     let rows = kinematics.rows()?;
     let (sin_u, cos_u) = armbench_trig::sin_cos(inputs[0]);
     let (sin_f, cos_f) = armbench_trig::sin_cos(inputs[3]);
-    let mut out = vec![vec![0.0; rows]; torque_columns::ALL.len()];
+    // Each column zeroed by the allocator, not cloned from a first one as `vec![column; n]` would.
+    let mut out: Vec<Vec<f64>> = (0..torque_columns::ALL.len())
+        .map(|_| vec![0.0; rows])
+        .collect();
     // One row across six columns: an index reads plainer than six zipped iterators.
     #[allow(clippy::needless_range_loop)]
     for i in 0..rows {

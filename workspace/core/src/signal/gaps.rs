@@ -49,6 +49,11 @@ pub(super) fn next_missing(values: &[f64], from: usize) -> usize {
     at
 }
 
+/// Whether any sample is not finite.
+pub fn has_gaps(values: &[f64]) -> bool {
+    next_missing(values, 0) < values.len()
+}
+
 /// Fills every interior run of at most `max_run` missing samples in place.
 pub fn fill(values: &mut [f64], max_run: usize) -> GapReport {
     let mut report = GapReport::default();
