@@ -201,9 +201,91 @@ pub fn capture(study: &Study) -> Value {
     json!({ "rate_hz": study.rate_hz, "markers": study.markers, "marker_map": study.marker_map })
 }
 
+/// What the trials' protocols share, written out once a run: [`ProtocolParts::text`] gives each trial's
+/// [`trial_protocol`] text from them, without building and dropping a JSON tree for every trial (a fifth of a
+/// millisecond a trial in the keys stage of a 24,000-trial run).
+pub struct ProtocolParts {
+    subjects: Vec<String>,
+    exercises: Vec<String>,
+    devices: Vec<String>,
+    capture: String,
+    processing: String,
+    repetitions: String,
+    uncertainty: String,
+}
+
+impl ProtocolParts {
+    pub fn of(study: &Study) -> ProtocolParts {
+        // Each part as `trial_protocol` has it, so that the text below is that tree's, key for key.
+        let part = |index: usize, key: &str| {
+            let mut tree = trial_protocol(study, index);
+            tree.get_mut(key)
+                .map(Value::take)
+                .unwrap_or_default()
+                .to_string()
+        };
+        // The first trial of each subject, exercise and device stands for all of theirs.
+        let first = |of: &dyn Fn(&crate::plan::Trial) -> usize, n: usize, key: &str| {
+            (0..n)
+                .map(|k| {
+                    study
+                        .trials
+                        .iter()
+                        .position(|t| of(t) == k)
+                        .map_or_else(String::new, |i| part(i, key))
+                })
+                .collect::<Vec<_>>()
+        };
+        let any = |key: &str| {
+            if study.trials.is_empty() {
+                String::new()
+            } else {
+                part(0, key)
+            }
+        };
+        ProtocolParts {
+            subjects: first(&|t| t.subject, study.subjects.len(), "subject"),
+            exercises: first(&|t| t.exercise, study.exercises.len(), "exercise"),
+            devices: first(&|t| t.device, study.devices.len(), "device"),
+            capture: any("capture"),
+            processing: any("processing"),
+            repetitions: any("repetitions"),
+            uncertainty: any("uncertainty"),
+        }
+    }
+
+    /// `trial_protocol(study, index).to_string()`: its keys in the order a JSON object's are written (sorted).
+    pub fn text(&self, study: &Study, index: usize) -> String {
+        let t = &study.trials[index];
+        let source = json!({ "plugin": study.source_plugin, "config": t.source_config });
+        format!(
+            "{{\"capture\":{},\"device\":{},\"exercise\":{},\"id\":{},\"load_kg\":{},\"processing\":{},\
+             \"repetitions\":{},\"seed\":{},\"session\":{},\"source\":{},\"subject\":{},\"uncertainty\":{}}}",
+            self.capture,
+            self.devices[t.device],
+            self.exercises[t.exercise],
+            Value::from(t.id.as_str()),
+            Value::from(t.load_kg),
+            self.processing,
+            self.repetitions,
+            Value::from(t.seed),
+            Value::from(t.session.as_deref()),
+            source,
+            self.subjects[t.subject],
+            self.uncertainty,
+        )
+    }
+}
+
 /// The key of `study.trials[index]`, given its input's hash and the prints of its source, exercise and model.
-pub fn trial_key(study: &Study, index: usize, input: &str, plugins: [&PluginPrint; 3]) -> TrialKey {
-    let protocol = sha256_bytes(trial_protocol(study, index).to_string().as_bytes());
+pub fn trial_key(
+    study: &Study,
+    parts: &ProtocolParts,
+    index: usize,
+    input: &str,
+    plugins: [&PluginPrint; 3],
+) -> TrialKey {
+    let protocol = sha256_bytes(parts.text(study, index).as_bytes());
     let plugins = sha256_bytes(
         plugins
             .iter()
@@ -218,6 +300,29 @@ pub fn trial_key(study: &Study, index: usize, input: &str, plugins: [&PluginPrin
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The text written from the shared parts is the trial's own protocol tree's, byte for byte: for the bundled
+    /// study, and for the cohort example with its sessions, an uncertainty block and a NaN-free load.
+    #[test]
+    fn protocol_text_from_the_parts_is_the_trees() {
+        for name in ["wu-chen-2014.yaml", "examples/cohort.yaml"] {
+            let file = format!("{}/../../protocols/{name}", env!("CARGO_MANIFEST_DIR"));
+            let mut study = crate::plan::load_study(std::path::Path::new(&file)).expect("protocol");
+            if let Some(t) = study.trials.last_mut() {
+                t.session = Some("retest \"2\"".into());
+                t.load_kg = f64::NAN;
+            }
+            let parts = ProtocolParts::of(&study);
+            assert!(!study.trials.is_empty(), "{name}");
+            for i in 0..study.trials.len() {
+                assert_eq!(
+                    parts.text(&study, i),
+                    trial_protocol(&study, i).to_string(),
+                    "{name} #{i}"
+                );
+            }
+        }
+    }
 
     #[test]
     fn hex_writes_two_lowercase_digits_a_byte() {

@@ -81,6 +81,7 @@ pub fn keys(study: &Study, prints: &Prints, memo: &mut HashMemo) -> Vec<Result<K
         .map(|t| t.file.as_ref().and_then(|_| hashed.next()))
         .collect();
     memo.save();
+    let parts = fingerprint::ProtocolParts::of(study);
     inputs
         .into_par_iter()
         .enumerate()
@@ -101,6 +102,7 @@ pub fn keys(study: &Study, prints: &Prints, memo: &mut HashMemo) -> Vec<Result<K
                 .map_or_else(|| "generated".to_string(), |(h, _)| h.clone());
             let key = fingerprint::trial_key(
                 study,
+                &parts,
                 i,
                 &input_part,
                 [
