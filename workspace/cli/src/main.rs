@@ -210,20 +210,7 @@ enum PluginCommand {
     },
 }
 
-/// polars's own thread pool serves the tables' writers, which run beside the trial workers. With a thread per core
-/// its idle threads spin (yield and retry) against the workers: on two cores 24,000 trials took 13.0-14.1 s with two
-/// polars threads and 11.6-11.8 s with one (BENCHMARKS.md, "Session 19"). A `POLARS_MAX_THREADS` the user set is
-/// kept.
-fn size_the_polars_pool() {
-    if std::env::var_os("POLARS_MAX_THREADS").is_none() {
-        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-        // SAFETY: the first thing `main` does, before any other thread exists to read the environment.
-        unsafe { std::env::set_var("POLARS_MAX_THREADS", (cores / 2).max(1).to_string()) };
-    }
-}
-
 fn main() -> ExitCode {
-    size_the_polars_pool();
     let cli = Cli::parse();
     // One message, one line: wrapped messages cannot be searched or copied.
     let _ = miette::set_hook(Box::new(|_| {

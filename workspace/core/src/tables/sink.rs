@@ -42,9 +42,15 @@ impl Writers {
         digests: &Arc<Digests>,
     ) -> PolarsResult<Writers> {
         let file = |ext: &str| HashedFile::create(&dir.join(format!("{name}.{ext}")), digests);
-        let parquet = ParquetWriter::new(file("parquet")?).batched(schema)?;
+        // Encoded on the calling thread, not on polars's pool: these batches are written while the trial
+        // workers compute, and each batch woke the pool's threads, which then spun (yielding) against the
+        // workers until they slept again. On two cores that was a tenth of a 24,000-trial run's time.
+        let parquet = ParquetWriter::new(file("parquet")?)
+            .set_parallel(false)
+            .batched(schema)?;
         let csv = CsvWriter::new(file("csv")?)
             .include_header(true)
+            .n_threads(1)
             .batched(schema)?;
         Ok(Writers { parquet, csv })
     }
