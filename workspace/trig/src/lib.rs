@@ -2,9 +2,10 @@
 //! twelfth of its time through libm's scalar calls; these loops run eight or four lanes at once.
 //!
 //! Accuracy: within two units in the last place of std's (glibc's) results, as the tests check over 740,000
-//! arguments and 700,000 pairs (see `tests.rs`). The polynomials are Chebyshev fits made by `coefficients.py`. Arguments outside
-//! a kernel's domain (non-finite, both zero, |x| > 65,536 for the sine) take std's function instead, so special
-//! values behave exactly as std's. Every path gives the same bits, so results do not depend on the machine.
+//! arguments and 700,000 pairs (see `tests.rs`). The polynomials are Chebyshev fits made by `coefficients.py`.
+//! Arguments outside a kernel's domain (non-finite, both zero, |x| > 65,536 for the sine) take std's function
+//! instead, so special values behave exactly as std's. Every path gives the same bits (fused multiply-adds
+//! everywhere, in software where the processor has none), so results do not depend on the machine.
 
 mod coefficients;
 mod kernel;
