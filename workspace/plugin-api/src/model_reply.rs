@@ -38,9 +38,10 @@ pub fn per_sample(
     let rows = kinematics.rows()?;
     let (sin_u, cos_u) = armbench_trig::sin_cos(inputs[0]);
     let (sin_f, cos_f) = armbench_trig::sin_cos(inputs[3]);
-    // Each column zeroed by the allocator, not cloned from a first one as `vec![column; n]` would.
+    // Each row written straight into the columns' spare room: zeroing them first, or pushing (a length check and
+    // update per value and column), cost about as much as the writes.
     let mut out: Vec<Vec<f64>> = (0..torque_columns::ALL.len())
-        .map(|_| vec![0.0; rows])
+        .map(|_| Vec::with_capacity(rows))
         .collect();
     // One row across six columns: an index reads plainer than six zipped iterators.
     #[allow(clippy::needless_range_loop)]
@@ -66,8 +67,13 @@ pub fn per_sample(
             r.inertia_device,
         ];
         for (column, value) in out.iter_mut().zip(values) {
-            column[i] = value;
+            column.spare_capacity_mut()[i].write(value);
         }
+    }
+    for column in &mut out {
+        // SAFETY: the loop above wrote the first `rows` elements of every column (a panic in `row` leaves them
+        // empty instead).
+        unsafe { column.set_len(rows) };
     }
     let mut table = Table::new();
     for (name, values) in torque_columns::ALL.iter().zip(out) {
