@@ -225,15 +225,14 @@ impl ProtocolParts {
                 .to_string()
         };
         // The first trial of each subject, exercise and device stands for all of theirs.
+        // One pass over the trials finds each one's first: a search per subject was quadratic in the cohort.
         let first = |of: &dyn Fn(&crate::plan::Trial) -> usize, n: usize, key: &str| {
-            (0..n)
-                .map(|k| {
-                    study
-                        .trials
-                        .iter()
-                        .position(|t| of(t) == k)
-                        .map_or_else(String::new, |i| part(i, key))
-                })
+            let mut at = vec![None; n];
+            for (i, t) in study.trials.iter().enumerate() {
+                at[of(t)].get_or_insert(i);
+            }
+            at.into_iter()
+                .map(|i| i.map_or_else(String::new, |i| part(i, key)))
                 .collect::<Vec<_>>()
         };
         let any = |key: &str| {
