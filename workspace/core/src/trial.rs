@@ -257,6 +257,11 @@ fn first_unexpected_gap(values: &[f64], allowed_nan: &[bool]) -> Option<usize> {
         })
 }
 
+/// A rep's stretch of a column, read where it lies rather than copied out.
+fn stretch(x: &[f64], (onset, offset): (usize, usize)) -> impl Iterator<Item = f64> + '_ {
+    x[onset..=offset].iter().copied()
+}
+
 fn max_abs_signed(values: impl Iterator<Item = f64>) -> f64 {
     values.filter(|v| v.is_finite()).fold(
         0.0,
@@ -608,34 +613,33 @@ pub fn run<'p>(
                 }
             }
         }
-        let window = |x: &[f64]| x[w.onset..=w.offset].to_vec();
-        let torque_w = window(tau[driven]);
-        let finite: Vec<f64> = torque_w.iter().copied().filter(|v| v.is_finite()).collect();
+        let window = |x| stretch(x, (w.onset, w.offset));
+        let (torque_sum, finite) = window(tau[driven])
+            .filter(|v| v.is_finite())
+            // From −0.0, as std's `sum` starts, so that a rep of −0.0 torques keeps its sign.
+            .fold((-0.0, 0usize), |(sum, n), v| (sum + v, n + 1));
         records.push(RepRecord {
             number,
             judged: r.clone(),
             onset_s: w.onset as f64 / rate,
             peak_s: w.peak as f64 / rate,
             offset_s: w.offset as f64 / rate,
-            peak_velocity_deg_s: max_abs_signed(
-                window(if driving == "theta_u" {
-                    &kinematics[1]
-                } else {
-                    &kinematics[4]
-                })
-                .into_iter(),
-            )
+            peak_velocity_deg_s: max_abs_signed(window(if driving == "theta_u" {
+                &kinematics[1]
+            } else {
+                &kinematics[4]
+            }))
             .abs()
             .to_degrees(),
-            peak_torque: max_abs_signed(torque_w.iter().copied()),
-            mean_torque: if finite.is_empty() {
+            peak_torque: max_abs_signed(window(tau[driven])),
+            mean_torque: if finite == 0 {
                 f64::NAN
             } else {
-                finite.iter().sum::<f64>() / finite.len() as f64
+                torque_sum / finite as f64
             },
-            peak_inertial: max_abs_signed(window(tau[driven + 1]).into_iter()),
-            peak_shoulder_nm: max_abs_signed(window(tau[0]).into_iter()),
-            peak_elbow_nm: max_abs_signed(window(tau[4]).into_iter()),
+            peak_inertial: max_abs_signed(window(tau[driven + 1])),
+            peak_shoulder_nm: max_abs_signed(window(tau[0])),
+            peak_elbow_nm: max_abs_signed(window(tau[4])),
             inertia_eff: tau[8][w.peak],
             inertia_device: tau[9][w.peak],
         });

@@ -23,6 +23,9 @@ fn any_in_group(mask: u64) -> u64 {
     (((mask & LOW) + LOW) | mask) & LAST
 }
 
+/// The divisors of a section's cells by their digits after the point: counts 0-7, then 8-15.
+struct Powers(__m512d, __m512d);
+
 /// Whether this processor has the AVX-512 parts [`plain_run_avx512`] uses, and POPCNT. The standard library remembers
 /// the answers.
 pub(super) fn available() -> bool {
@@ -46,11 +49,18 @@ pub(super) unsafe fn plain_run_avx512(
     scale: &Scale,
     values: &mut [Vec<f64>],
 ) -> usize {
-    // The divisor for each count of digits after the point, in the section's one unit.
-    let powers: Option<[f64; 16]> = scale
-        .uniform
-        .filter(|&e| e + 15 < POW10.len())
-        .map(|e| std::array::from_fn(|after| POW10[after + e]));
+    // The divisor for each count of digits after the point, in the section's one unit, as two registers
+    // of eight that a cell's count picks from.
+    let powers = scale.uniform.filter(|&e| e + 15 < POW10.len()).map(|e| {
+        let table: [f64; 16] = std::array::from_fn(|after| POW10[after + e]);
+        // SAFETY: `table` holds sixteen doubles.
+        unsafe {
+            Powers(
+                _mm512_loadu_pd(table.as_ptr()),
+                _mm512_loadu_pd(table.as_ptr().add(8)),
+            )
+        }
+    });
     let mut column = from;
     while column < to {
         if let Some(powers) = &powers
@@ -82,7 +92,7 @@ pub(super) unsafe fn plain_run_avx512(
 /// `16 <= row.at <= row.buffer.len()`.
 #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,popcnt")]
 #[inline]
-unsafe fn quad(row: &Row, column: usize, powers: &[f64; 16]) -> Option<[f64; 4]> {
+unsafe fn quad(row: &Row, column: usize, powers: &Powers) -> Option<[f64; 4]> {
     let base = row.buffer.as_ptr();
     let span = row.buffer.len() - row.at;
     // SAFETY: `column - 1 >= 1` and `column + 3 < ends.len()`.
@@ -147,24 +157,25 @@ unsafe fn quad(row: &Row, column: usize, powers: &[f64; 16]) -> Option<[f64; 4]>
         _mm512_mul_epu32(eights, _mm512_set1_epi64(100_000_000)),
         _mm512_srli_epi64::<32>(eights),
     );
-    let four = _mm512_castpd512_pd256(_mm512_permutexvar_pd(
-        _mm512_set_epi64(0, 0, 0, 0, 6, 4, 2, 0),
-        _mm512_cvtepi64_pd(magnitudes),
-    ));
-    // The sign bit set where the cell starts with a minus, so that "-0" is −0.0 as the other paths read it.
-    let negative = any_in_group(minus);
-    let signs = ((negative >> 15) & 1)
-        | ((negative >> 30) & 2)
-        | ((negative >> 45) & 4)
-        | ((negative >> 60) & 8);
-    let signed = _mm256_mask_xor_pd(four, signs as __mmask8, four, _mm256_set1_pd(-0.0));
-    // Digits after each point: the cell's lanes after it, none without one.
+    // Each cell's digits after its point (none without one), counted with a 64 for a leading minus: the
+    // sums of its sixteen bytes, in the first 64-bit lane of its 128 bits, beside its magnitude.
     let after = inside & !(ahead | points) & ((with_point >> 15) * 0xFFFF);
-    let divisor = |k: usize| powers[(((after >> (16 * k)) & 0xFFFF).count_ones() & 15) as usize];
-    let quotients = _mm256_div_pd(
-        signed,
-        _mm256_set_pd(divisor(3), divisor(2), divisor(1), divisor(0)),
+    let marks = _mm512_or_si512(
+        _mm512_maskz_set1_epi8(after, 1),
+        _mm512_maskz_set1_epi8(minus, 64),
     );
+    let halves = _mm512_sad_epu8(marks, _mm512_setzero_si512());
+    let counts = _mm512_add_epi64(halves, _mm512_bsrli_epi128::<8>(halves));
+    // The count's four low bits pick the divisor; the 64 is above them. The other four lanes are unused.
+    let divisors = _mm512_permutex2var_pd(powers.0, counts, powers.1);
+    let negative = _mm512_test_epi64_mask(counts, _mm512_set1_epi64(64));
+    let unsigned = _mm512_cvtepi64_pd(magnitudes);
+    // The sign bit set where the cell starts with a minus, so that "-0" is −0.0 as the other paths read it.
+    let signed = _mm512_mask_xor_pd(unsigned, negative, unsigned, _mm512_set1_pd(-0.0));
+    let quotients = _mm512_castpd512_pd256(_mm512_permutexvar_pd(
+        _mm512_set_epi64(0, 0, 0, 0, 6, 4, 2, 0),
+        _mm512_div_pd(signed, divisors),
+    ));
     let mut out = [0.0; 4];
     // SAFETY: `out` holds four doubles.
     unsafe { _mm256_storeu_pd(out.as_mut_ptr(), quotients) };
