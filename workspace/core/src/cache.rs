@@ -110,18 +110,30 @@ impl Cache {
     }
 
     pub fn store(&self, key: &TrialKey, outcome: &TrialOutcome) -> Result<(), CacheError> {
+        thread_local! {
+            // Kept between a worker's trials: an entry is about 16 KB, and encoding each into a fresh
+            // vector grew it a doubling at a time, a dozen allocations and copies per trial.
+            static ENTRY: std::cell::Cell<Vec<u8>> = const { std::cell::Cell::new(Vec::new()) };
+        }
         let path = self.result_path(key);
-        let payload = postcard::to_stdvec(outcome).map_err(|e| CacheError {
-            path: path.clone(),
-            message: format!("cannot encode the trial's result: {e}"),
-        })?;
-        let mut bytes = Vec::with_capacity(MAGIC.len() + 8 + payload.len());
+        let mut bytes = ENTRY.take();
+        bytes.clear();
         bytes.extend_from_slice(MAGIC);
-        bytes.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-        bytes.extend_from_slice(&payload);
-        write_atomic_if_changed(&path, &bytes, &self.retired)
-            .map(drop)
-            .map_err(failed(&path))
+        bytes.extend_from_slice(&[0; 8]);
+        postcard::to_extend(outcome, bytes)
+            .map_err(|e| CacheError {
+                path: path.clone(),
+                message: format!("cannot encode the trial's result: {e}"),
+            })
+            .and_then(|mut bytes| {
+                let payload = (bytes.len() - MAGIC.len() - 8) as u64;
+                bytes[MAGIC.len()..MAGIC.len() + 8].copy_from_slice(&payload.to_le_bytes());
+                let written = write_atomic_if_changed(&path, &bytes, &self.retired)
+                    .map(drop)
+                    .map_err(failed(&path));
+                ENTRY.set(bytes);
+                written
+            })
     }
 
     pub fn record(&self, record: &TrialRecord) -> Result<(), CacheError> {
