@@ -4,7 +4,7 @@ use armbench_plugin_api::requests::{kinematic_columns, torque_columns};
 use polars::prelude::*;
 
 use crate::plan::Study;
-use crate::trial::TrialOutcome;
+use crate::trial::{RepCurve, TrialOutcome};
 
 /// A condition's key; `session` is empty unless the protocol's trials table names sessions or repeats.
 pub const KEYS: [&str; 5] = ["subject", "exercise", "device", "load_kg", "session"];
@@ -242,16 +242,17 @@ pub fn curves(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFram
     let mut means: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(rows));
     let mut sds: [Vec<Option<f64>>; 5] = std::array::from_fn(|_| Vec::with_capacity(rows));
     let mut values = Vec::new();
+    let mut reps: Vec<&[f64]> = Vec::new();
     for o in order {
-        for k in 0..points {
-            trial.push(o.trial as u32);
-            percent.push(100.0 * k as f64 / (points - 1).max(1) as f64);
-            for (m, (mean, sd)) in means.iter_mut().zip(&mut sds).enumerate() {
+        trial.extend(std::iter::repeat_n(o.trial as u32, points));
+        percent.extend((0..points).map(|k| 100.0 * k as f64 / (points - 1).max(1) as f64));
+        // A measure at a time, each rep's curve picked once rather than at every point.
+        for (m, (mean, sd)) in means.iter_mut().zip(&mut sds).enumerate() {
+            reps.clear();
+            reps.extend(o.curves.iter().map(|c| curve_measure(c, m)));
+            for k in 0..points {
                 values.clear();
-                values.extend(o.curves.iter().map(|c| {
-                    let measure = [&c.angle_deg, &c.torque, &c.inertial, &c.gravity, &c.spring][m];
-                    measure.get(k).copied().unwrap_or(f64::NAN)
-                }));
+                values.extend(reps.iter().map(|r| r.get(k).copied().unwrap_or(f64::NAN)));
                 let (mu, sigma) = mean_sd(&values);
                 mean.push(mu);
                 sd.push(sigma);
@@ -266,6 +267,17 @@ pub fn curves(study: &Study, outcomes: &[TrialOutcome]) -> PolarsResult<DataFram
         out.push(Column::new(format!("{stem}_sd_{unit}").into(), sd));
     }
     frame(out)
+}
+
+/// A rep's curve of measure `m`, in the order of [`CURVE_MEASURES`].
+fn curve_measure(c: &RepCurve, m: usize) -> &[f64] {
+    match m {
+        0 => &c.angle_deg,
+        1 => &c.torque,
+        2 => &c.inertial,
+        3 => &c.gravity,
+        _ => &c.spring,
+    }
 }
 
 /// The mean of `values` and their sample SD, `None` for fewer than two.
@@ -283,7 +295,6 @@ fn mean_sd(values: &[f64]) -> (f64, Option<f64>) {
 pub(super) mod tests {
     use super::*;
     use crate::signal::gaps::GapReport;
-    use crate::trial::RepCurve;
 
     pub(in crate::tables) fn study() -> Study {
         let file = concat!(
