@@ -13,6 +13,7 @@ use armbench_core::lock::Lock;
 use armbench_core::manifest::{self, InputEntry, Manifest, TrialCounts};
 use armbench_core::output::{self, Staged};
 use armbench_core::plan::Study;
+use armbench_core::readahead;
 use armbench_core::study::StudyPlugins;
 use armbench_core::tables::{Sink, StudyTables, TableOptions};
 use armbench_core::trial::{RunOptions, TrialError, TrialOutcome};
@@ -252,12 +253,26 @@ impl Context<'_> {
         // Each batch's rows are written while the next batch computes, and the last batch's beside the report; a
         // batch is a few hundred trials, so memory holds two batches of full results and, beyond them, only what
         // the summary and report need.
-        let mut batches = indices.chunks(BATCH);
+        let chunks: Vec<&[usize]> = indices.chunks(BATCH).collect();
+        // The capture files of batch `k`, asked for from the disk a batch ahead of their reading (see
+        // `readahead`): the first two batches' now, each later one's while the batch before it computes.
+        let files = |k: usize| {
+            chunks
+                .get(k)
+                .into_iter()
+                .flat_map(|b| b.iter())
+                .filter_map(|&i| study.trials[i].file.as_deref())
+        };
+        readahead::advise(files(0).chain(files(1)));
+        let mut batches = chunks.iter().copied();
         let mut pending = batches.next().map(compute);
+        // The batch computing beside `pending`'s rows.
+        let mut next_index = 1;
         while let Some(done) = pending.take() {
             let next = batches.next();
             let (absorbed, computed) = rayon::join(
                 || {
+                    readahead::advise(files(next_index + 1));
                     gathered.absorb(
                         study,
                         done,
@@ -271,6 +286,7 @@ impl Context<'_> {
             );
             absorbed?;
             pending = computed;
+            next_index += 1;
         }
         bar.finish();
         self.timings

@@ -22,6 +22,7 @@ pub mod output;
 pub mod plan;
 pub mod plugins;
 pub mod protocol;
+pub mod readahead;
 pub mod reps;
 pub mod signal;
 pub mod simulate;
