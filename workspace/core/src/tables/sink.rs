@@ -84,16 +84,25 @@ impl Writers {
     }
 }
 
-/// Writes a whole table at once.
-pub fn write_whole(
+/// Writes a whole table at once, its Parquet and CSV on two workers when `parallel`.
+fn write_whole(
     dir: &Path,
     name: &str,
     df: &mut DataFrame,
     digests: &Arc<Digests>,
+    parallel: bool,
 ) -> PolarsResult<()> {
     let file = |ext: &str| HashedFile::create(&dir.join(format!("{name}.{ext}")), digests);
-    ParquetWriter::new(file("parquet")?).finish(df)?;
-    CsvWriter::new(file("csv")?).include_header(true).finish(df)
+    let parquet = |df: &mut DataFrame| ParquetWriter::new(file("parquet")?).finish(df).map(drop);
+    let csv = |df: &mut DataFrame| CsvWriter::new(file("csv")?).include_header(true).finish(df);
+    if !parallel {
+        return parquet(df).and_then(|()| csv(df));
+    }
+    // The reps table of a large study is most of what is left to write once the trials are done: its two
+    // encodings apart halve the wait for it. Each writer gets a copy of the frame (its columns are shared).
+    let mut copy = df.clone();
+    let (parquet, csv) = rayon::join(|| parquet(df), || csv(&mut copy));
+    parquet.and(csv)
 }
 
 pub struct Sink<'a> {
@@ -345,7 +354,7 @@ impl PendingTables {
             || {
                 self.tables
                     .par_iter_mut()
-                    .try_for_each(|(name, df)| write_whole(dir, name, df, digests))
+                    .try_for_each(|(name, df)| write_whole(dir, name, df, digests, true))
             },
         );
         batched.and(whole)
@@ -358,7 +367,7 @@ impl PendingTables {
             b.finish(dir, digests, false)?;
         }
         for (name, df) in &mut self.tables {
-            write_whole(dir, name, df, digests)?;
+            write_whole(dir, name, df, digests, false)?;
         }
         Ok(())
     }
