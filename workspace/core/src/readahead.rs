@@ -1,9 +1,10 @@
 //! Capture files asked for ahead of the trials that read them.
 //!
 //! A study's input is read once per run, file by file, each read waiting on the disk for whatever the page
-//! cache no longer holds. On the development VM a memory daemon drops unmapped cache pages that sit unused
-//! for about a second, so even a rerun found a few MB of its input on disk and its workers idle meanwhile.
-//! Asking the kernel for the next batch's files while the current one computes lets those reads overlap.
+//! cache no longer holds. On the development VM a memory daemon writes out cache pages it has not seen used
+//! for a minute, and its sampling misses some that were, so even a rerun found a few MB of its input on disk
+//! and its workers idle meanwhile. Asking the kernel for the next batch's files while the current one
+//! computes lets those reads overlap the work.
 
 use std::path::Path;
 
