@@ -73,11 +73,15 @@ pub fn tests(study: &Study, curves: &Curves) -> Vec<SpmTest> {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         for subject in &study.subjects {
             let id = &subject.params.id;
-            let with_device = curves.get(&condition(id, &device.id));
-            let with_reference = curves.get(&condition(id, &reference.id));
-            if !with_device.torque_mean.is_empty() && !with_reference.torque_mean.is_empty() {
-                a.push(with_device.torque_mean);
-                b.push(with_reference.torque_mean);
+            let with_device = curves.means(&condition(id, &device.id));
+            let with_reference = curves.means(&condition(id, &reference.id));
+            if let (Some((device_mean, _)), Some((reference_mean, _))) =
+                (with_device, with_reference)
+                && !device_mean.is_empty()
+                && !reference_mean.is_empty()
+            {
+                a.push(device_mean.to_vec());
+                b.push(reference_mean.to_vec());
             }
             let (ra, rb) = (
                 curves.reps(&condition(id, &device.id)),

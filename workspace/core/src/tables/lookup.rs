@@ -137,6 +137,18 @@ impl Curves {
         });
     }
 
+    /// The condition's mean torque and mean inertial torque curves where they lie; `None` where [`Curves::get`]
+    /// gives an empty curve. The study-wide tables read two curves of every comparison, and `get` copies all
+    /// seven vectors of each.
+    pub fn means(&self, condition: &Condition) -> Option<(&[f64], &[f64])> {
+        if self.percent.is_empty() {
+            return None;
+        }
+        self.trial(condition)
+            .and_then(|i| self.curves[i].as_ref())
+            .map(|c| (c.torque_mean.as_slice(), c.inertial_mean.as_slice()))
+    }
+
     /// The condition's curve; empty when it has none (no such trial, or no used rep).
     pub fn get(&self, condition: &Condition) -> Curve {
         self.by_condition

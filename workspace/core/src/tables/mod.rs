@@ -109,10 +109,11 @@ fn comparison_table(
             let (load, session) = (c.load_kg, &c.session);
             let with_reference = Condition::new(sid, &exercise.id, &reference.id, load, session);
             let with_device = Condition::new(sid, &exercise.id, &device.id, load, session);
-            let (a, b) = (curves.get(&with_reference), curves.get(&with_device));
-            if a.percent.is_empty() || b.percent.is_empty() {
+            let (Some((a_torque, a_inertial)), Some((b_torque, b_inertial))) =
+                (curves.means(&with_reference), curves.means(&with_device))
+            else {
                 continue;
-            }
+            };
             let peak_a = peaks.get(&with_reference);
             let peak_b = peaks.get(&with_device);
             let row = [
@@ -120,11 +121,11 @@ fn comparison_table(
                 peak_b,
                 peak_b - peak_a,
                 100.0 * (peak_b - peak_a) / peak_a.abs(),
-                comparison::rms_difference(&a.torque_mean, &b.torque_mean),
-                comparison::pearson(&a.torque_mean, &b.torque_mean),
-                comparison::cmc(&[&a.torque_mean, &b.torque_mean]),
-                comparison::signed_peak(&a.inertial_mean),
-                comparison::signed_peak(&b.inertial_mean),
+                comparison::rms_difference(a_torque, b_torque),
+                comparison::pearson(a_torque, b_torque),
+                comparison::cmc(&[a_torque, b_torque]),
+                comparison::signed_peak(a_inertial),
+                comparison::signed_peak(b_inertial),
             ];
             for (c, v) in values.iter_mut().zip(row) {
                 c.push(v);
