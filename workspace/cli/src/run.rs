@@ -437,23 +437,30 @@ impl Context<'_> {
             .finish()
             .map_err(|e| failed("finishing the tables", &e))?;
         self.timings.mark("reps, summary and comparison tables");
-        let mut manifest = self.manifest(prints, keys, &tally, outputs_key)?;
         let failed_count = failures.len();
         // The whole-study tables, and the last batch's rows, are encoded to files while the report is made from
         // them in memory. Beside a report they get a thread of their own rather than the workers: a worker that
         // waits inside Typst takes up whatever work is queued, and a table's encoding taken up there holds the
         // report back until it is done.
-        let (written, reported) = if study.report_pdf {
-            std::thread::scope(|scope| {
+        let (written, reported, mut manifest) = if study.report_pdf {
+            let manifest = self.manifest(prints, keys, &tally, outputs_key)?;
+            let (written, reported) = std::thread::scope(|scope| {
                 let writer = scope.spawn(|| pending.write_serially());
                 let reported = self.report(&outcomes, &tables, &manifest, failures, staged.dir());
                 let written = writer
                     .join()
                     .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
                 (written, reported)
-            })
+            });
+            (written, reported, manifest)
         } else {
-            (pending.write(), Ok(()))
+            // Without a report nothing needs the manifest before its file is written, so it is made while the
+            // tables are encoded (a tenth of a second at 24,000 trials).
+            let (written, manifest) = rayon::join(
+                || pending.write(),
+                || self.manifest(prints, keys, &tally, outputs_key),
+            );
+            (written, Ok(()), manifest?)
         };
         // Mapped first, so that its error is said even when the report's is the one returned.
         let written = written.map_err(|e| failed("writing the tables", &e));
