@@ -274,8 +274,14 @@ impl<'a> Sink<'a> {
             writers: self.curves_out.take(),
             rows: curves,
         });
-        let reps = std::mem::take(&mut self.reps).frame(study)?;
-        let trials = std::mem::take(&mut self.trials).frame(study)?;
+        // The whole-study tables wait on the last trial and the report waits on them; what does not depend on
+        // each other is made on both workers (at 24,000 trials these were a quarter of a second in a row).
+        let (reps, trials) = (
+            std::mem::take(&mut self.reps),
+            std::mem::take(&mut self.trials),
+        );
+        let (reps, trials) = rayon::join(|| reps.frame(study), || trials.frame(study));
+        let (reps, trials) = (reps?, trials?);
         let summary = summary_table(&reps, &trials)?;
         let mut tables = StudyTables {
             reps: DataFrame::empty(),
@@ -290,8 +296,12 @@ impl<'a> Sink<'a> {
             ),
             overload: std::mem::take(&mut self.checks),
         };
-        tables.comparison = comparison_table(study, &summary, &tables.curves)?;
-        tables.spm = crate::analysis::spm::tests(study, &tables.curves);
+        let (comparison, spm) = rayon::join(
+            || comparison_table(study, &summary, &tables.curves),
+            || crate::analysis::spm::tests(study, &tables.curves),
+        );
+        tables.comparison = comparison?;
+        tables.spm = spm;
         let [tests, clusters, field] = analysis::spm(study, &tables.spm)?;
         let mut whole: Vec<(&str, DataFrame)> = vec![
             ("spm", tests),
