@@ -257,15 +257,12 @@ impl Context<'_> {
         // The capture files of batch `k`, asked for from the disk a batch ahead of their reading (see
         // `readahead`): the first two batches' now, each later one's while the batch before it computes. Only
         // the trials that will be computed: one the cache has is not read, and its file should not be either.
-        let will_read = |i: usize| {
-            mode.compute && (mode.force || keys[i].as_ref().is_ok_and(|k| !self.cache.has(&k.key)))
-        };
         let files = |k: usize| {
             chunks
                 .get(k)
                 .into_iter()
                 .flat_map(|b| b.iter())
-                .filter(|&&i| will_read(i))
+                .filter(|&&i| mode.reads_input(self.cache, &keys[i]))
                 .filter_map(|&i| study.trials[i].file.as_deref())
         };
         readahead::advise(files(0).chain(files(1)));

@@ -183,12 +183,12 @@ impl Cache {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::signal::gaps::GapReport;
     use crate::trial::RepSamples;
 
-    fn outcome() -> TrialOutcome {
+    pub(crate) fn outcome() -> TrialOutcome {
         TrialOutcome {
             trial: 7,
             frames: 120,

@@ -143,6 +143,15 @@ pub struct Mode {
     pub options: RunOptions,
 }
 
+impl Mode {
+    /// Whether the run computes the trial with this key, and so reads its capture file: a forecast of the
+    /// choice the trial's job makes, cheap enough to make a batch ahead (the cache's entry is looked for, not
+    /// read). An entry that turns out damaged or short of what the run keeps is computed all the same.
+    pub fn reads_input(&self, cache: &Cache, key: &Result<Keyed, TrialError>) -> bool {
+        self.compute && key.as_ref().is_ok_and(|k| self.force || !cache.has(&k.key))
+    }
+}
+
 /// What a run's batches share: the study, its plugins and cache, every trial's key, and the plugin instances.
 pub struct Runner<'a, 'p> {
     pub study: &'a Study,
@@ -278,6 +287,41 @@ pub fn shard(trials: usize, i: usize, n: usize) -> Vec<usize> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    /// A trial is read when the run computes and either forces or finds no entry; a merge reads nothing, and a
+    /// trial without a key is never computed.
+    #[test]
+    fn only_trials_the_run_computes_read_their_input() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let cache = Cache::open(dir.path()).expect("open");
+        let keyed = |protocol: &str| {
+            Ok(Keyed {
+                key: TrialKey::new("a".into(), protocol.into(), "c".into(), "d".into()),
+                input: None,
+            })
+        };
+        let (stored, absent) = (keyed("stored"), keyed("absent"));
+        if let Ok(k) = &stored {
+            cache
+                .store(&k.key, &crate::cache::tests::outcome())
+                .expect("store");
+        }
+        let failed: Result<Keyed, TrialError> = Err(TrialError::Data {
+            trial: "s1/curl/dumbbell/1kg".into(),
+            message: "unreadable".into(),
+        });
+        let mode = |force, compute| Mode {
+            force,
+            compute,
+            options: RunOptions::default(),
+        };
+        let reads = |m: Mode| [&stored, &absent, &failed].map(|k| m.reads_input(&cache, k));
+        assert_eq!(reads(mode(false, true)), [false, true, false]);
+        assert_eq!(reads(mode(true, true)), [true, true, false]);
+        assert_eq!(reads(mode(false, false)), [false, false, false]);
+    }
+
     #[test]
     fn shards_are_disjoint_and_cover_every_trial() {
         let n = 3;
