@@ -78,6 +78,28 @@ fn run_writes_the_report_its_source_figures_and_tables() {
             );
         }
     }
+    // The report and the figures' own PDFs are one compilation (report::render_json): every page of the
+    // report is A4 and none of the figures' pages is in it; each figure is one page, 17.4 cm wide (493.228 pt).
+    assert!(
+        media_boxes(&pdf)
+            .iter()
+            .all(|b| b == "0 0 595.2756 841.8898"),
+        "{:?}",
+        media_boxes(&pdf)
+    );
+    let data: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("data.json")).expect("data.json"))
+            .expect("data.json is JSON");
+    let shown = data["figures"].as_array().expect("figures");
+    assert_eq!(shown.len(), 6);
+    for f in shown {
+        let svg = f["file"].as_str().expect("file");
+        assert!(svg.ends_with(".svg") && out.join(svg).exists(), "{svg}");
+        let own = std::fs::read(out.join(svg.replace(".svg", ".pdf"))).expect("figure PDF");
+        let boxes = media_boxes(&own);
+        assert_eq!(boxes.len(), 1, "{svg}: {boxes:?}");
+        assert!(boxes[0].starts_with("0 0 493.228"), "{svg}: {boxes:?}");
+    }
     for t in ["samples", "reps", "summary", "curves", "comparison"] {
         for ext in ["parquet", "csv"] {
             assert!(out.join(format!("tables/{t}.{ext}")).exists(), "{t}.{ext}");
@@ -86,6 +108,15 @@ fn run_writes_the_report_its_source_figures_and_tables() {
     // 2 subjects × 3 exercises × 2 devices × 2 loads, one summary row each; half of them compared.
     assert_eq!(read(out, "summary").height(), 24);
     assert_eq!(read(out, "comparison").height(), 12);
+}
+
+/// The page sizes of a PDF as Typst writes them, one `MediaBox[...]` a page.
+fn media_boxes(pdf: &[u8]) -> Vec<String> {
+    let text = String::from_utf8_lossy(pdf);
+    text.split("MediaBox[")
+        .skip(1)
+        .filter_map(|rest| rest.split(']').next().map(str::to_string))
+        .collect()
 }
 
 #[test]

@@ -499,7 +499,7 @@ fn report(c: &mut Criterion) {
             figures.push((name, std::fs::read_to_string(&p).expect("svg")));
         }
     }
-    // In the order the report shows them, as a run hands them over: the report waits for each in turn.
+    // In the order the report shows them, as a run hands them over.
     let shown: Vec<String> =
         serde_json::from_str::<serde_json::Value>(&json).expect("json")["figures"]
             .as_array()

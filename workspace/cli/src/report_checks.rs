@@ -199,7 +199,7 @@ pub fn uncertainty(
             svg,
             FigureEntry {
                 section: "uncertainty".into(),
-                file: "figures/fig-uncertainty.pdf".into(),
+                file: armbench_report::figure_file("fig-uncertainty"),
                 width_pct: (50 * columns as u32).clamp(50, 100),
                 caption: format!(
                     "Mean driven-joint torque curve of the used reps with the central {pct:.0} % of {} Monte Carlo draws of the segment parameters (CV: mass {:.0} %, centre of mass {:.0} %, radius of gyration {:.0} %).{who}",

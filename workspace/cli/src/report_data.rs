@@ -200,7 +200,7 @@ fn torque_figures(
         };
         entries.push(FigureEntry {
             section: "results".into(),
-            file: format!("figures/{name}.pdf"),
+            file: armbench_report::figure_file(&name),
             width_pct: (50 * columns as u32).clamp(50, 100),
             caption: format!(
                 "{}: {joint} torque over the repetition (top) and its inertial part (bottom), {}{styles} (the paper's Fig. 6).",
@@ -468,7 +468,7 @@ pub fn build(
     data.figures.push(FigureEntry {
         section: "design".into(),
         width_pct: 100,
-        file: format!("figures/{name}.pdf"),
+        file: armbench_report::figure_file(&name),
         caption: format!(
             "Mass moment of inertia about the driven joint added by each device and by dumbbells of {} kg held at the hand, computed by the model plugins (the paper's Fig. 7).",
             study

@@ -159,7 +159,7 @@ fn figure(
     let svg = spm_figure(panels, columns).map_err(|e| format!("figure {name}: {e}"))?;
     let entry = FigureEntry {
         section: "spm".into(),
-        file: format!("figures/{name}.pdf"),
+        file: armbench_report::figure_file(name),
         width_pct: (50 * columns as u32).clamp(50, 100),
         caption,
     };

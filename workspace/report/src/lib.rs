@@ -26,6 +26,12 @@ pub const TEMPLATE: &str = include_str!("../../../reports/templates/study-report
 const FIGURE_PAGE: &str =
     "#set page(width: 17.4cm, height: auto, margin: 2mm)\n#image(sys.inputs.figure, width: 100%)\n";
 
+/// After the report, each figure on a page as [`FIGURE_PAGE`] sets it, so that the report and the figures'
+/// own PDFs come from one compilation, where each figure's SVG is read once. `sys.inputs.figure-pages` holds
+/// their paths, a line each, rather than this text: a path then needs no quoting.
+const FIGURE_PAGES: &str = "\n#set page(width: 17.4cm, height: auto, margin: 2mm, numbering: none, header: none, footer: none)\n\
+     #for (i, f) in sys.inputs.at(\"figure-pages\").split(\"\\n\").enumerate() { if i > 0 { pagebreak() }; image(f, width: 100%) }\n";
+
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
     #[error("the report could not be compiled:\n{0}")]
@@ -43,9 +49,15 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> ReportError + '_ {
     }
 }
 
+/// Where the report's data says figure `name` is, relative to the output folder: its SVG, which the report
+/// embeds (a user who compiles `report.typ` again reads the same file).
+pub fn figure_file(name: &str) -> String {
+    format!("figures/{name}.svg")
+}
+
 /// Writes `report.typ`, `data.json`, `figures/*.svg`, `figures/*.pdf` and `report.pdf` into `dir`.
 ///
-/// Each figure's SVG is compiled once, to its own PDF, and the report embeds those PDFs.
+/// The report and the figures' own PDFs are one compilation, in which each figure's SVG is read once.
 pub fn render(
     dir: &Path,
     data: &ReportData,
@@ -65,50 +77,73 @@ pub fn forget_memoised() {
 }
 
 /// [`render`] from the report's data as JSON (`data.json` of an earlier run, for the benchmarks), dated
-/// `today` (year, month, day).
+/// `today` (year, month, day). Nothing is written unless the report and every figure compile.
 pub fn render_json(
     dir: &Path,
     json: &str,
     today: (i32, u8, u8),
     figures: &[(String, String)],
 ) -> Result<(), ReportError> {
+    let mut files = vec![("data.json".to_string(), json.as_bytes().to_vec())];
+    files.extend(
+        figures
+            .iter()
+            .map(|(name, svg)| (figure_file(name), svg.as_bytes().to_vec())),
+    );
+    let paths = figures
+        .iter()
+        .map(|(name, _)| figure_file(name))
+        .collect::<Vec<_>>()
+        .join("\n");
+    let main = if figures.is_empty() {
+        TEMPLATE.to_string()
+    } else {
+        format!("{TEMPLATE}{FIGURE_PAGES}")
+    };
+    let inputs = [("figure-pages", paths.as_str())];
+    let (report, singles) = match world::compile_split(
+        &main,
+        Some("report.typ"),
+        &files,
+        &inputs,
+        today,
+        figures.len(),
+    ) {
+        Ok(pdfs) => pdfs,
+        Err(e) => return Err(broken_figure(figures, today).unwrap_or(e)),
+    };
     let figure_dir = dir.join("figures");
     std::fs::create_dir_all(&figure_dir).map_err(io(&figure_dir))?;
-    let mut pdf_paths = Vec::new();
-    for (name, svg) in figures {
-        let rel = format!("figures/{name}.svg");
-        std::fs::write(dir.join(&rel), svg).map_err(io(&dir.join(&rel)))?;
-        pdf_paths.push(format!("figures/{name}.pdf"));
+    for ((name, svg), pdf) in figures.iter().zip(&singles) {
+        for (path, bytes) in [
+            (figure_file(name), svg.as_bytes()),
+            (format!("figures/{name}.pdf"), pdf.as_slice()),
+        ] {
+            std::fs::write(dir.join(&path), bytes).map_err(io(&dir.join(&path)))?;
+        }
     }
-    // The figures are compiled at once, and the report after them: it embeds their PDFs rather than
-    // converting each SVG a second time.
-    use rayon::prelude::*;
-    let singles: Vec<Result<Vec<u8>, ReportError>> = figures
-        .par_iter()
-        .map(|(name, svg)| {
-            let rel = format!("figures/{name}.svg");
-            let files = [(rel.clone(), svg.clone().into_bytes())];
-            world::compile(FIGURE_PAGE, None, &files, &[("figure", &rel)], today)
-        })
-        .collect();
-    let mut files = vec![("data.json".to_string(), json.as_bytes().to_vec())];
-    for ((path, single), (name, _)) in pdf_paths.into_iter().zip(singles).zip(figures) {
-        // Said as the figure's error: the report was not compiled yet.
-        let pdf = single.map_err(|e| ReportError::Figure {
-            name: name.clone(),
-            message: match e {
-                ReportError::Typst(m) => m,
-                other => other.to_string(),
-            },
-        })?;
-        std::fs::write(dir.join(&path), &pdf).map_err(io(&dir.join(&path)))?;
-        files.push((path, pdf));
-    }
-    let report = world::compile(TEMPLATE, Some("report.typ"), &files, &[], today);
     std::fs::write(dir.join("data.json"), json).map_err(io(&dir.join("data.json")))?;
     std::fs::write(dir.join("report.typ"), TEMPLATE).map_err(io(&dir.join("report.typ")))?;
-    std::fs::write(dir.join("report.pdf"), report?).map_err(io(&dir.join("report.pdf")))?;
+    std::fs::write(dir.join("report.pdf"), report).map_err(io(&dir.join("report.pdf")))?;
     Ok(())
+}
+
+/// The first figure that does not compile on a page of its own, as its error: asked only once the report has
+/// failed, whose message would point into the pages that hold the figures rather than name the one at fault.
+fn broken_figure(figures: &[(String, String)], today: (i32, u8, u8)) -> Option<ReportError> {
+    figures.iter().find_map(|(name, svg)| {
+        let rel = format!("figures/{name}.svg");
+        let files = [(rel.clone(), svg.as_bytes().to_vec())];
+        world::compile(FIGURE_PAGE, None, &files, &[("figure", &rel)], today)
+            .err()
+            .map(|e| ReportError::Figure {
+                name: name.clone(),
+                message: match e {
+                    ReportError::Typst(m) => m,
+                    other => other.to_string(),
+                },
+            })
+    })
 }
 
 #[cfg(test)]

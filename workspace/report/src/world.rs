@@ -5,6 +5,7 @@ use std::collections::HashMap;
 
 use typst::diag::{FileError, FileResult, Severity, SourceDiagnostic, Warned};
 use typst::foundations::{Bytes, Datetime, Dict, Duration, IntoValue, Smart, Str};
+use typst::model::Document;
 use typst::syntax::{FileId, RootedPath, Source, VirtualPath, VirtualRoot};
 use typst::text::{Font, FontBook};
 use typst::utils::LazyHash;
@@ -105,8 +106,22 @@ pub(crate) fn compile(
     inputs: &[(&str, &str)],
     today: (i32, u8, u8),
 ) -> Result<Vec<u8>, ReportError> {
+    compile_split(main, main_name, files, inputs, today, 0).map(|(whole, _)| whole)
+}
+
+/// As [`compile`], but the last `apart` pages each become a PDF of their own, and the first PDF holds the
+/// pages before them. The pages share one compilation: what they have in common, such as an image that is
+/// also on an earlier page, is read and laid out once.
+pub(crate) fn compile_split(
+    main: &str,
+    main_name: Option<&'static str>,
+    files: &[(String, Vec<u8>)],
+    inputs: &[(&str, &str)],
+    today: (i32, u8, u8),
+    apart: usize,
+) -> Result<(Vec<u8>, Vec<Vec<u8>>), ReportError> {
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        compile_unguarded(main, main_name, files, inputs, today)
+        compile_unguarded(main, main_name, files, inputs, today, apart)
     }))
     .unwrap_or_else(|_| {
         Err(ReportError::Typst(
@@ -121,7 +136,8 @@ fn compile_unguarded(
     files: &[(String, Vec<u8>)],
     inputs: &[(&str, &str)],
     today: (i32, u8, u8),
-) -> Result<Vec<u8>, ReportError> {
+    apart: usize,
+) -> Result<(Vec<u8>, Vec<Vec<u8>>), ReportError> {
     let dict: Dict = inputs
         .iter()
         .map(|(k, v)| (Str::from(*k), (*v).into_value()))
@@ -145,6 +161,13 @@ fn compile_unguarded(
     };
     let Warned { output, .. } = typst::compile::<PagedDocument>(&world);
     let document = output.map_err(|errors| ReportError::Typst(describe(&world, &errors)))?;
+    let pages = document.pages();
+    let Some(kept) = pages.len().checked_sub(apart) else {
+        return Err(ReportError::Typst(format!(
+            "expected at least {apart} pages, the document has {}",
+            pages.len()
+        )));
+    };
     let options = PdfOptions {
         ident: Smart::Custom("armbench-report".into()),
         timestamp: Datetime::from_ymd_hms(
@@ -158,6 +181,76 @@ fn compile_unguarded(
         .map(Timestamp::new_utc),
         ..PdfOptions::default()
     };
-    typst_pdf::pdf(&document, &options)
-        .map_err(|errors| ReportError::Typst(describe(&world, &errors)))
+    let export = |document: &PagedDocument| {
+        typst_pdf::pdf(document, &options)
+            .map_err(|errors| ReportError::Typst(describe(&world, &errors)))
+    };
+    if apart == 0 {
+        return Ok((export(&document)?, Vec::new()));
+    }
+    // Documents of their own rather than page ranges of one: a range cannot be exported as tagged PDF. Each
+    // is a new introspector over its pages, so links, outline and tags see only those.
+    let whole = PagedDocument::new(
+        pages[..kept].iter().cloned().collect(),
+        document.info().clone(),
+    );
+    use rayon::prelude::*;
+    let (whole, each) = rayon::join(
+        || export(&whole),
+        || {
+            pages[kept..]
+                .par_iter()
+                .map(|page| {
+                    export(&PagedDocument::new(
+                        [page.clone()].into_iter().collect(),
+                        Default::default(),
+                    ))
+                })
+                .collect::<Result<Vec<_>, _>>()
+        },
+    );
+    Ok((whole?, each?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn media_boxes(pdf: &[u8]) -> Vec<String> {
+        String::from_utf8_lossy(pdf)
+            .split("MediaBox[")
+            .skip(1)
+            .filter_map(|rest| rest.split(']').next().map(str::to_string))
+            .collect()
+    }
+
+    /// Two pages of 10 cm (283.4646 pt) and, apart, one of 5 × 3 cm and one of 5 × 4 cm: the first PDF
+    /// holds the two, each other PDF its one page, and the tagged structure stays with the first.
+    #[test]
+    fn the_last_pages_become_pdfs_of_their_own() {
+        let main = "#set page(width: 10cm, height: 10cm)\nFirst\n#pagebreak()\nSecond\n\
+                    #set page(width: 5cm, height: 3cm)\nApart\n#set page(width: 5cm, height: 4cm)\nAlso apart\n";
+        let (whole, apart) =
+            compile_split(main, None, &[], &[], (2026, 12, 21), 2).expect("compiles");
+        assert_eq!(
+            media_boxes(&whole),
+            ["0 0 283.46457 283.46457", "0 0 283.46457 283.46457"]
+        );
+        assert!(String::from_utf8_lossy(&whole).contains("StructTreeRoot"));
+        let sizes: Vec<Vec<String>> = apart.iter().map(|pdf| media_boxes(pdf)).collect();
+        assert_eq!(
+            sizes,
+            [["0 0 141.73228 85.03937"], ["0 0 141.73228 113.385826"]]
+        );
+    }
+
+    #[test]
+    fn more_pages_apart_than_the_document_has_is_an_error() {
+        let err = compile_split("One page", None, &[], &[], (2026, 12, 21), 2).expect_err("short");
+        assert!(
+            err.to_string()
+                .contains("at least 2 pages, the document has 1"),
+            "{err}"
+        );
+    }
 }
