@@ -1,6 +1,8 @@
 //! `armbench-scale`: the end-to-end scale benchmark. It writes a simulated cohort as Nexus CSV files with
 //! `armbench simulate`, then times `armbench run` from those files to the statistics tables, and prints
-//! trials/s, MB/s of input and peak RSS for each size and worker count, as a Markdown table.
+//! trials/s, MB/s of input and peak RSS for each size and worker count, as a Markdown table. Beside each row
+//! is the time of a fixed piece of work on as many cores ([`probe`]), after each run: how fast the machine
+//! was while they ran.
 //!
 //! cargo build --release --workspace
 //! target/release/armbench-scale --subjects 2 --subjects 200 --subjects 2000
@@ -8,7 +10,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode, Stdio};
 
-use armbench_bench::{cohort, measure};
+use armbench_bench::{cohort, measure, probe};
 use clap::Parser;
 
 #[derive(Parser)]
@@ -103,10 +105,10 @@ fn main() -> ExitCode {
 
 fn sizes(args: &Args, armbench: &Path, root: &Path, dir: &Path) -> Result<(), String> {
     println!(
-        "| trials | input MB | jobs | wall s (best–worst of {}) | CPU s | trials/s | input MB/s | peak RSS MB |",
+        "| trials | input MB | jobs | wall s (best–worst of {}) | CPU s | trials/s | input MB/s | peak RSS MB | probe ms (fastest–slowest) |",
         args.runs
     );
-    println!("|---:|---:|---:|---|---:|---:|---:|---:|");
+    println!("|---:|---:|---:|---|---:|---:|---:|---:|---|");
     for &n in &args.subjects {
         let here = dir.join(format!("{n}-subjects"));
         let protocols =
@@ -136,6 +138,7 @@ fn sizes(args: &Args, armbench: &Path, root: &Path, dir: &Path) -> Result<(), St
         for &jobs in &args.jobs {
             // One untimed run first, so the files are in the page cache and the cache folder exists.
             let mut timed = Vec::new();
+            let mut probed = Vec::new();
             for run in 0..=args.runs {
                 let m = measure::run(
                     Command::new(armbench)
@@ -152,20 +155,24 @@ fn sizes(args: &Args, armbench: &Path, root: &Path, dir: &Path) -> Result<(), St
                 if run > 0 {
                     timed.push(m);
                 }
+                probed.push(probe::probe(jobs));
             }
+            probed.sort();
             timed.sort_by_key(|m| m.wall);
             let (best, worst) = (timed[0], timed[timed.len() - 1]);
             let peak = timed.iter().map(|m| m.peak_rss).max().unwrap_or(0);
             let secs = best.wall.as_secs_f64();
             println!(
-                "| {} | {mb:.0} | {jobs} | {:.2}–{:.2} | {:.2} | {:.0} | {:.0} | {:.0} |",
+                "| {} | {mb:.0} | {jobs} | {:.2}–{:.2} | {:.2} | {:.0} | {:.0} | {:.0} | {:.0}–{:.0} |",
                 protocols.trials,
                 secs,
                 worst.wall.as_secs_f64(),
                 best.cpu.as_secs_f64(),
                 protocols.trials as f64 / secs,
                 mb / secs,
-                peak as f64 / 1e6
+                peak as f64 / 1e6,
+                probed[0].as_secs_f64() * 1e3,
+                probed[probed.len() - 1].as_secs_f64() * 1e3,
             );
         }
         if !args.keep && !args.reuse {
