@@ -19,6 +19,16 @@ pub fn bundled() -> PathBuf {
     root().join("protocols").join("wu-chen-2014.yaml")
 }
 
+/// A folder for the output that one test binary's tests share from a static: `tmp/name`, emptied first. A
+/// temporary folder held by a static is never dropped, so each run would leave one behind (58 MB for the
+/// bundled study); this one is reused by the next run instead. `tmp` is the binary's `CARGO_TARGET_TMPDIR`.
+pub fn shared_dir(tmp: &str, name: &str) -> PathBuf {
+    let dir = Path::new(tmp).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("shared test folder");
+    dir
+}
+
 /// The folder holding the test binary's `armbench` and plugin libraries (target/debug).
 pub fn build_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable path");

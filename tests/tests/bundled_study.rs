@@ -46,7 +46,7 @@ fn run_into(protocol: &std::path::Path, out: &std::path::Path) {
 fn bundled_run() -> &'static PathBuf {
     static OUT: OnceLock<PathBuf> = OnceLock::new();
     OUT.get_or_init(|| {
-        let dir = tempfile::tempdir().expect("tempdir").keep();
+        let dir = armbench_e2e::shared_dir(env!("CARGO_TARGET_TMPDIR"), "bundled-study");
         let out = dir.join("out");
         run_into(&bundled(), &out);
         out

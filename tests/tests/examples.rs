@@ -6,8 +6,10 @@ use armbench_e2e::{armbench, root, stderr};
 
 const G: f64 = 9.81;
 
-fn run(example: &str) -> std::path::PathBuf {
-    let out = tempfile::tempdir().expect("tempdir").keep().join("out");
+/// The example's output folder, in a temporary folder removed when the caller drops it.
+fn run(example: &str) -> (tempfile::TempDir, std::path::PathBuf) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("out");
     let protocol = root().join("protocols/examples").join(example);
     let o = armbench(&[
         "run",
@@ -17,12 +19,12 @@ fn run(example: &str) -> std::path::PathBuf {
     ]);
     assert!(o.status.success(), "{example}: {}", stderr(&o));
     assert!(out.join("report.pdf").is_file(), "{example}: no report");
-    out
+    (dir, out)
 }
 
 #[test]
 fn the_elastic_band_matches_the_dumbbells_peak_but_not_its_shape() {
-    let out = run("elastic-band.yaml");
+    let (_dir, out) = run("elastic-band.yaml");
     let c = read(&out, "comparison");
     let (subject, exercise, device) = (
         strs(&c, "subject"),
@@ -75,7 +77,7 @@ fn the_elastic_band_matches_the_dumbbells_peak_but_not_its_shape() {
 
 #[test]
 fn the_bent_arm_front_raise_peaks_where_its_lever_arm_is_longest() {
-    let out = run("bent-arm-front-raise.yaml");
+    let (_dir, out) = run("bent-arm-front-raise.yaml");
     let curves = read(&out, "curves");
     let (subject, exercise, load) = (
         strs(&curves, "subject"),

@@ -23,7 +23,8 @@ fn run_into(protocol: &std::path::Path, out: &std::path::Path) {
 fn bundled_run() -> &'static PathBuf {
     static OUT: OnceLock<PathBuf> = OnceLock::new();
     OUT.get_or_init(|| {
-        let out = tempfile::tempdir().expect("tempdir").keep().join("out");
+        let out =
+            armbench_e2e::shared_dir(env!("CARGO_TARGET_TMPDIR"), "questions-bundled").join("out");
         run_into(&bundled(), &out);
         out
     })
@@ -193,16 +194,16 @@ fn the_within_subject_field_is_the_two_sample_t_of_the_reps() {
 /// difference is the comparison table's peak difference.
 #[test]
 fn no_spread_closes_the_bands_on_the_nominal_curves() {
-    let dir = tempfile::tempdir().expect("tempdir").keep();
+    let dir = tempfile::tempdir().expect("tempdir");
     let protocol = variant(
-        &dir,
+        dir.path(),
         "no-spread.yaml",
         &[(
             "cv: { mass: 0.10, com_ratio: 0.05, gyration_ratio: 0.05 }",
             "cv: { mass: 0, com_ratio: 0, gyration_ratio: 0 }",
         )],
     );
-    let out = dir.join("out");
+    let out = dir.path().join("out");
     run_into(&protocol, &out);
     let curves = read(&out, "curves");
     let bands = read(&out, "uncertainty");
@@ -349,7 +350,8 @@ fn bands_hold_the_nominal_curve_and_paired_differences_are_tighter() {
 /// paired t of the subjects' mean curves there, computed here from the curves table.
 #[test]
 fn the_cohort_example_runs_the_across_subject_test_and_reports_it() {
-    let out = tempfile::tempdir().expect("tempdir").keep().join("out");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let out = dir.path().join("out");
     run_into(
         &armbench_e2e::root().join("protocols/examples/cohort.yaml"),
         &out,
