@@ -19,13 +19,49 @@ pub fn bundled() -> PathBuf {
     root().join("protocols").join("wu-chen-2014.yaml")
 }
 
-/// A folder for the output that one test binary's tests share from a static: `tmp/name`, emptied first. A
-/// temporary folder held by a static is never dropped, so each run would leave one behind (58 MB for the
-/// bundled study); this one is reused by the next run instead. `tmp` is the binary's `CARGO_TARGET_TMPDIR`.
+/// A folder for the output that one test binary's tests share from a static, under `tmp` (the binary's
+/// `CARGO_TARGET_TMPDIR`). A temporary folder held by a static is never dropped, so each run would leave one
+/// behind (58 MB for the bundled study). Instead each process makes `name-PID` beside a `name-PID.lock`
+/// that it holds locked until it exits, and removes the folders of earlier runs whose lock nobody holds: a
+/// run still going on elsewhere (another `cargo test`, another profile on the same target) keeps its own.
+/// Call it once per name in a process, from the static's initialiser: a second call would wait on the first's lock.
 pub fn shared_dir(tmp: &str, name: &str) -> PathBuf {
-    let dir = Path::new(tmp).join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("shared test folder");
+    let tmp = Path::new(tmp);
+    std::fs::create_dir_all(tmp).expect("the target's temporary folder");
+    let prefix = format!("{name}-");
+    for entry in std::fs::read_dir(tmp)
+        .expect("the target's temporary folder")
+        .flatten()
+    {
+        let path = entry.path();
+        let earlier = path.extension().is_some_and(|e| e == "lock")
+            && entry.file_name().to_string_lossy().starts_with(&prefix);
+        if !earlier {
+            continue;
+        }
+        // Locked: that run is still going. Removed already: another process swept it first.
+        let Ok(lock) = std::fs::File::open(&path) else {
+            continue;
+        };
+        if lock.try_lock().is_ok() {
+            let folder = path.with_extension("");
+            match std::fs::remove_dir_all(&folder) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => panic!("{}: {e}", folder.display()),
+            }
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+    // The process id keeps the name apart from every run still going; an earlier run with the same id is over,
+    // and its folder was swept above.
+    let path = tmp.join(format!("{prefix}{}.lock", std::process::id()));
+    let lock = std::fs::File::create(&path).expect("a lock file");
+    lock.lock().expect("the lock taken");
+    // Held until the process exits, when the system lets it go.
+    std::mem::forget(lock);
+    let dir = path.with_extension("");
+    std::fs::create_dir(&dir).expect("the shared folder");
     dir
 }
 

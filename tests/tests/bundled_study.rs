@@ -80,12 +80,10 @@ fn run_writes_the_report_its_source_figures_and_tables() {
     }
     // The report and the figures' own PDFs are one compilation (report::render_json): every page of the
     // report is A4 and none of the figures' pages is in it; each figure is one page, 17.4 cm wide (493.228 pt).
+    let pages = media_boxes(&pdf);
     assert!(
-        media_boxes(&pdf)
-            .iter()
-            .all(|b| b == "0 0 595.2756 841.8898"),
-        "{:?}",
-        media_boxes(&pdf)
+        pages.len() >= 10 && pages.iter().all(|b| b == "0 0 595.2756 841.8898"),
+        "{pages:?}"
     );
     let data: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("data.json")).expect("data.json"))

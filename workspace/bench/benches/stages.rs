@@ -508,7 +508,7 @@ fn report(c: &mut Criterion) {
                     .filter_map(|f| f["file"].as_str())
                     .map(|f| {
                         f.trim_start_matches("figures/")
-                            .trim_end_matches(".pdf")
+                            .trim_end_matches(".svg")
                             .to_string()
                     })
                     .collect()

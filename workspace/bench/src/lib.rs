@@ -1,5 +1,8 @@
-//! The scale benchmark's parts: a simulated cohort written as a protocol, a command timed with its peak
-//! memory, and a probe of how fast the machine is at the time. `armbench-scale` (src/main.rs) puts them together; the end-to-end smoke test runs a small one.
+//! The scale benchmark's parts: a cohort, a timed command and a probe of the host's speed.
+//!
+//! A simulated cohort is written as a protocol, a command is timed with its peak memory, and the probe says
+//! how fast the machine is at the time. `armbench-scale` (src/main.rs) puts them together; the end-to-end
+//! smoke test runs a small one.
 
 pub mod cohort;
 pub mod measure;

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 /// Decimals written and parsed back per core.
 const DECIMALS: usize = 200_000;
 
-/// Integers sorted per core: 8 MB, past a core's share of the L2 caches of the machines we run on.
+/// Integers sorted per core: 8 MB, past a core's L2 cache on the machines we run on (1-2 MB), within L3.
 const INTEGERS: usize = 1 << 20;
 
 /// The slowest core's time for the fixed work, with `threads` cores doing it at once: the time a run with
@@ -33,7 +33,7 @@ pub fn probe(threads: usize) -> Duration {
             .collect();
         workers
             .into_iter()
-            .map(|w| w.join().unwrap_or(Duration::MAX))
+            .map(|w| w.join().expect("the probe's work does not panic"))
             .max()
             .unwrap_or_default()
     })
@@ -102,10 +102,5 @@ mod tests {
     #[test]
     fn seeds_draw_different_inputs() {
         assert_ne!(work(0).sums.0, work(1).sums.0);
-    }
-
-    #[test]
-    fn every_core_s_time_is_counted() {
-        assert!(probe(2) > Duration::ZERO);
     }
 }

@@ -19,6 +19,8 @@ pub use spm_figure::{SpmPanel, spm_figure};
 
 use std::path::Path;
 
+use typst::foundations::{Array, IntoValue};
+
 /// The Typst source of the report; it reads `data.json` and the figures beside it.
 pub const TEMPLATE: &str = include_str!("../../../reports/templates/study-report.typ");
 
@@ -27,10 +29,10 @@ const FIGURE_PAGE: &str =
     "#set page(width: 17.4cm, height: auto, margin: 2mm)\n#image(sys.inputs.figure, width: 100%)\n";
 
 /// After the report, each figure on a page as [`FIGURE_PAGE`] sets it, so that the report and the figures'
-/// own PDFs come from one compilation, where each figure's SVG is read once. `sys.inputs.figure-pages` holds
-/// their paths, a line each, rather than this text: a path then needs no quoting.
+/// own PDFs come from one compilation, where each figure's SVG is read once. `sys.inputs.figure-pages` is the
+/// array of their paths, rather than this text: a path then needs no quoting, whatever it holds.
 const FIGURE_PAGES: &str = "\n#set page(width: 17.4cm, height: auto, margin: 2mm, numbering: none, header: none, footer: none)\n\
-     #for (i, f) in sys.inputs.at(\"figure-pages\").split(\"\\n\").enumerate() { if i > 0 { pagebreak() }; image(f, width: 100%) }\n";
+     #for (i, f) in sys.inputs.at(\"figure-pages\").enumerate() { if i > 0 { pagebreak() }; image(f, width: 100%) }\n";
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
@@ -55,6 +57,11 @@ pub fn figure_file(name: &str) -> String {
     format!("figures/{name}.svg")
 }
 
+/// Where figure `name`'s own PDF is written, beside its SVG.
+fn figure_pdf(name: &str) -> String {
+    format!("figures/{name}.pdf")
+}
+
 /// Writes `report.typ`, `data.json`, `figures/*.svg`, `figures/*.pdf` and `report.pdf` into `dir`.
 ///
 /// The report and the figures' own PDFs are one compilation, in which each figure's SVG is read once.
@@ -77,7 +84,8 @@ pub fn forget_memoised() {
 }
 
 /// [`render`] from the report's data as JSON (`data.json` of an earlier run, for the benchmarks), dated
-/// `today` (year, month, day). Nothing is written unless the report and every figure compile.
+/// `today` (year, month, day). Nothing is written unless the report and every figure compile; a failed write
+/// can leave some files, which is why the CLI renders into a staging folder that it swaps in only whole.
 pub fn render_json(
     dir: &Path,
     json: &str,
@@ -90,17 +98,16 @@ pub fn render_json(
             .iter()
             .map(|(name, svg)| (figure_file(name), svg.as_bytes().to_vec())),
     );
-    let paths = figures
+    let paths: Array = figures
         .iter()
-        .map(|(name, _)| figure_file(name))
-        .collect::<Vec<_>>()
-        .join("\n");
+        .map(|(name, _)| figure_file(name).into_value())
+        .collect();
     let main = if figures.is_empty() {
         TEMPLATE.to_string()
     } else {
         format!("{TEMPLATE}{FIGURE_PAGES}")
     };
-    let inputs = [("figure-pages", paths.as_str())];
+    let inputs = [("figure-pages", paths.into_value())];
     let (report, singles) = match world::compile_split(
         &main,
         Some("report.typ"),
@@ -117,7 +124,7 @@ pub fn render_json(
     for ((name, svg), pdf) in figures.iter().zip(&singles) {
         for (path, bytes) in [
             (figure_file(name), svg.as_bytes()),
-            (format!("figures/{name}.pdf"), pdf.as_slice()),
+            (figure_pdf(name), pdf.as_slice()),
         ] {
             std::fs::write(dir.join(&path), bytes).map_err(io(&dir.join(&path)))?;
         }
@@ -132,17 +139,23 @@ pub fn render_json(
 /// failed, whose message would point into the pages that hold the figures rather than name the one at fault.
 fn broken_figure(figures: &[(String, String)], today: (i32, u8, u8)) -> Option<ReportError> {
     figures.iter().find_map(|(name, svg)| {
-        let rel = format!("figures/{name}.svg");
+        let rel = figure_file(name);
         let files = [(rel.clone(), svg.as_bytes().to_vec())];
-        world::compile(FIGURE_PAGE, None, &files, &[("figure", &rel)], today)
-            .err()
-            .map(|e| ReportError::Figure {
-                name: name.clone(),
-                message: match e {
-                    ReportError::Typst(m) => m,
-                    other => other.to_string(),
-                },
-            })
+        world::compile(
+            FIGURE_PAGE,
+            None,
+            &files,
+            &[("figure", rel.as_str().into_value())],
+            today,
+        )
+        .err()
+        .map(|e| ReportError::Figure {
+            name: name.clone(),
+            message: match e {
+                ReportError::Typst(m) => m,
+                other => other.to_string(),
+            },
+        })
     })
 }
 
@@ -190,6 +203,53 @@ lines", "t2", "one"))
         let wider = sized_table_document(r#"#same(([A], [B]), ("1", "2"), other: ("1", "22"))"#);
         let err = world::compile(&wider, None, &[], &[], (2026, 12, 17)).expect_err("differ");
         assert!(err.to_string().contains("assertion failed"), "{err}");
+    }
+
+    const SQUARE: &str = "<svg xmlns='http://www.w3.org/2000/svg' width='10' height='10'><rect width='5' height='5'/></svg>";
+
+    /// Good figures and data the template cannot read: the error is the report's, located in `report.typ`,
+    /// not pinned on a figure, and nothing is written.
+    #[test]
+    fn a_report_error_with_good_figures_is_the_report_s() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let figures = vec![("fig-square".to_string(), SQUARE.to_string())];
+        match render_json(dir.path(), "{}", (2026, 12, 21), &figures).expect_err("no data") {
+            ReportError::Typst(message) => {
+                assert!(message.contains("report.typ, line"), "{message}")
+            }
+            other => panic!("expected the report's error, got {other}"),
+        }
+        assert!(!dir.path().join("figures").exists());
+    }
+
+    /// The figures' paths reach their pages as values, not as source text: a name with quotes or a line
+    /// break compiles like any other. (Typst's virtual paths refuse a backslash whatever the quoting.)
+    #[test]
+    fn a_figure_name_needs_no_quoting() {
+        let figures: Vec<(String, String)> = ["plain", "a \"quoted\" name", "two\nlines"]
+            .iter()
+            .map(|n| (n.to_string(), SQUARE.to_string()))
+            .collect();
+        let files: Vec<(String, Vec<u8>)> = figures
+            .iter()
+            .map(|(n, svg)| (figure_file(n), svg.as_bytes().to_vec()))
+            .collect();
+        let paths: Array = figures
+            .iter()
+            .map(|(n, _)| figure_file(n).into_value())
+            .collect();
+        let main = format!("First page{FIGURE_PAGES}");
+        let (whole, apart) = world::compile_split(
+            &main,
+            None,
+            &files,
+            &[("figure-pages", paths.into_value())],
+            (2026, 12, 21),
+            figures.len(),
+        )
+        .expect("compiles");
+        assert!(whole.starts_with(b"%PDF-"));
+        assert_eq!(apart.len(), 3);
     }
 
     /// A figure Typst cannot read fails as that figure, before any report is written.

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 
 use typst::diag::{FileError, FileResult, Severity, SourceDiagnostic, Warned};
-use typst::foundations::{Bytes, Datetime, Dict, Duration, IntoValue, Smart, Str};
+use typst::foundations::{Bytes, Datetime, Dict, Duration, Smart, Str, Value};
 use typst::model::Document;
 use typst::syntax::{FileId, RootedPath, Source, VirtualPath, VirtualRoot};
 use typst::text::{Font, FontBook};
@@ -103,7 +103,7 @@ pub(crate) fn compile(
     main: &str,
     main_name: Option<&'static str>,
     files: &[(String, Vec<u8>)],
-    inputs: &[(&str, &str)],
+    inputs: &[(&str, Value)],
     today: (i32, u8, u8),
 ) -> Result<Vec<u8>, ReportError> {
     compile_split(main, main_name, files, inputs, today, 0).map(|(whole, _)| whole)
@@ -111,12 +111,14 @@ pub(crate) fn compile(
 
 /// As [`compile`], but the last `apart` pages each become a PDF of their own, and the first PDF holds the
 /// pages before them. The pages share one compilation: what they have in common, such as an image that is
-/// also on an earlier page, is read and laid out once.
+/// also on an earlier page, is read and laid out once. The caller makes sure that each of the last `apart`
+/// pieces of content is one page: the report's figure pages are each one image on a page of `auto` height,
+/// which Typst never breaks.
 pub(crate) fn compile_split(
     main: &str,
     main_name: Option<&'static str>,
     files: &[(String, Vec<u8>)],
-    inputs: &[(&str, &str)],
+    inputs: &[(&str, Value)],
     today: (i32, u8, u8),
     apart: usize,
 ) -> Result<(Vec<u8>, Vec<Vec<u8>>), ReportError> {
@@ -134,13 +136,13 @@ fn compile_unguarded(
     main: &str,
     main_name: Option<&'static str>,
     files: &[(String, Vec<u8>)],
-    inputs: &[(&str, &str)],
+    inputs: &[(&str, Value)],
     today: (i32, u8, u8),
     apart: usize,
 ) -> Result<(Vec<u8>, Vec<Vec<u8>>), ReportError> {
     let dict: Dict = inputs
         .iter()
-        .map(|(k, v)| (Str::from(*k), (*v).into_value()))
+        .map(|(k, v)| (Str::from(*k), v.clone()))
         .collect();
     let mut map = HashMap::new();
     for (path, bytes) in files {
